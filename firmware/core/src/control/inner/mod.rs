@@ -1,0 +1,7 @@
+//! Inner-loop controllers: thrust-and-rates command → body wrench.
+
+#[cfg(feature = "inner-pid")]
+mod pid;
+
+#[cfg(feature = "inner-pid")]
+pub use pid::{PidGains, PidRateController};

@@ -1,0 +1,6 @@
+//! Controllers: the outer loop (position → thrust and rates), the inner loop (rates → torque), and the
+//! differential-flatness map they share.
+
+pub mod flatness;
+pub mod inner;
+pub mod outer;

@@ -1,0 +1,7 @@
+//! State estimators.
+
+#[cfg(feature = "estimator-truth")]
+mod truth;
+
+#[cfg(feature = "estimator-truth")]
+pub use truth::TruthEstimator;

@@ -1,0 +1,49 @@
+//! Outer and inner controller contracts.
+
+use crate::types::{ImuSample, Reference, RotorCommands, RotorFeedback, ThrustRates, VehicleState, Wrench};
+
+/// Why a controller produced no command. The scheduler counts each and falls back to a safe variant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ControlFault {
+    /// An input (state, reference or command) had a NaN or infinity.
+    NonFiniteInput,
+    /// The computed output had a NaN or infinity.
+    NonFiniteOutput,
+    /// An iterative solver failed to converge.
+    Diverged,
+    /// The computation did not finish within its budget.
+    Overrun,
+}
+
+/// Outer loop: state + reference → collective thrust and body rates.
+pub trait OuterController {
+    /// One control step.
+    fn update(&mut self, state: &VehicleState, reference: &Reference) -> Result<ThrustRates, ControlFault>;
+    /// Forgets integrators and warm starts (on arming and on a controller switch).
+    fn reset(&mut self);
+}
+
+/// What the inner loop may read besides the estimate.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct InnerInputs {
+    /// The newest IMU sample (raw gyro and specific force).
+    pub imu: ImuSample,
+    /// The newest rotor-speed feedback, if the ESCs report it.
+    pub rotor_feedback: Option<RotorFeedback>,
+    /// The rotor commands sent on the previous tick.
+    pub last_commands: RotorCommands,
+}
+
+/// Inner loop: thrust-and-rates command → body wrench.
+pub trait InnerController {
+    /// One control step of length `dt_s`.
+    fn update(
+        &mut self,
+        command: &ThrustRates,
+        state: &VehicleState,
+        inputs: &InnerInputs,
+        dt_s: f32,
+    ) -> Result<Wrench, ControlFault>;
+    /// Forgets integrators and filter states.
+    fn reset(&mut self);
+}

@@ -1,0 +1,43 @@
+//! The estimator contract.
+
+use crate::types::{BaroSample, ImuSample, MagSample, Odometry, VehicleState};
+
+/// What happened to one measurement. Every update returns one; the scheduler counts them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum UpdateOutcome {
+    /// Fused into the estimate.
+    Applied,
+    /// Refused by the innovation gate; `nis` is its normalised innovation squared.
+    Rejected {
+        /// Normalised innovation squared of the refused measurement.
+        nis: f32,
+    },
+    /// The filter is not initialised yet, so the measurement was not used.
+    NotInitialised,
+    /// The innovation covariance was singular or non-finite.
+    Singular,
+    /// This estimator does not use this kind of measurement.
+    Ignored,
+}
+
+/// A state estimator: sensor samples in, [`VehicleState`] out.
+pub trait Estimator {
+    /// An IMU sample (the propagation input).
+    fn on_imu(&mut self, imu: &ImuSample) -> UpdateOutcome;
+    /// An external position fix (MoCap or GNSS).
+    fn on_odometry(&mut self, odometry: &Odometry) -> UpdateOutcome;
+    /// A barometer sample.
+    fn on_baro(&mut self, baro: &BaroSample) -> UpdateOutcome;
+    /// A magnetometer sample.
+    fn on_mag(&mut self, mag: &MagSample) -> UpdateOutcome;
+    /// The simulator's true state. Only the diagnostic `truth` estimator uses it; the default ignores it.
+    fn on_ground_truth(&mut self, _truth: &VehicleState) -> UpdateOutcome {
+        UpdateOutcome::Ignored
+    }
+    /// The current estimate, or `None` before initialisation.
+    fn state(&self) -> Option<VehicleState>;
+    /// True when the estimate is good enough to fly on.
+    fn healthy(&self) -> bool {
+        self.state().is_some()
+    }
+}

@@ -1,0 +1,73 @@
+//! Counters of what happened to every input and every control step.
+
+use crate::graph::{ControlFault, UpdateOutcome};
+
+/// How many measurements of one kind ended in each outcome.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct OutcomeCounts {
+    /// Fused.
+    pub applied: u32,
+    /// Refused by the gate.
+    pub rejected: u32,
+    /// Arrived before initialisation.
+    pub not_initialised: u32,
+    /// Singular or non-finite innovation.
+    pub singular: u32,
+    /// Not used by this estimator.
+    pub ignored: u32,
+}
+
+impl OutcomeCounts {
+    /// Counts one outcome.
+    pub fn record(&mut self, o: UpdateOutcome) {
+        let slot = match o {
+            UpdateOutcome::Applied => &mut self.applied,
+            UpdateOutcome::Rejected { .. } => &mut self.rejected,
+            UpdateOutcome::NotInitialised => &mut self.not_initialised,
+            UpdateOutcome::Singular => &mut self.singular,
+            UpdateOutcome::Ignored => &mut self.ignored,
+        };
+        *slot = slot.saturating_add(1);
+    }
+}
+
+/// Everything the stack counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct StackCounters {
+    /// IMU samples.
+    pub imu: OutcomeCounts,
+    /// Odometry fixes.
+    pub odometry: OutcomeCounts,
+    /// Barometer samples.
+    pub baro: OutcomeCounts,
+    /// Magnetometer samples.
+    pub mag: OutcomeCounts,
+    /// Ground-truth samples (SITL only).
+    pub truth: OutcomeCounts,
+    /// Outer-loop steps run.
+    pub outer_ticks: u32,
+    /// Inner-loop steps run.
+    pub inner_ticks: u32,
+    /// Outer-loop faults, by kind: non-finite input, non-finite output, diverged, overrun.
+    pub outer_faults: [u32; 4],
+    /// Inner-loop faults, by kind (same order).
+    pub inner_faults: [u32; 4],
+    /// Outer steps that the fallback controller served.
+    pub outer_fallbacks: u32,
+    /// Inner steps that fell back to a level, hover-thrust wrench.
+    pub inner_fallbacks: u32,
+    /// Allocations that hit a rotor limit.
+    pub saturated_allocations: u32,
+    /// Ticks that found no usable estimate while armed.
+    pub missing_estimate: u32,
+}
+
+/// Index of a fault kind in the fault arrays.
+pub(crate) fn fault_index(f: ControlFault) -> usize {
+    match f {
+        ControlFault::NonFiniteInput => 0,
+        ControlFault::NonFiniteOutput => 1,
+        ControlFault::Diverged => 2,
+        ControlFault::Overrun => 3,
+    }
+}

@@ -1,0 +1,12 @@
+//! The deterministic flight-stack scheduler that both the SITL and a board drive.
+//!
+//! The host calls the sensor callbacks (`on_imu`, `on_odometry`, …) as samples arrive and
+//! [`FlightStack::tick`] with the current time at least as often as the fastest loop rate. The stack
+//! runs each loop whose deadline has passed, in graph order: estimator state → sampler → outer →
+//! inner → allocation. Deadlines are integer microseconds, so a run is reproducible bit for bit.
+
+mod counters;
+mod flight_stack;
+
+pub use counters::{OutcomeCounts, StackCounters};
+pub use flight_stack::{FlightStack, LoadRefused, Selection, StackConfig, StackError};

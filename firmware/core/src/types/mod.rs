@@ -1,0 +1,16 @@
+//! Boundary types: the values that flow along the edges of the flight graph.
+//!
+//! Each carries a time stamp ([`TimeUs`](crate::time::TimeUs)) and states its frame in its vector
+//! types and its units in its field names.
+
+mod command;
+mod odometry;
+mod reference;
+mod sensors;
+mod state;
+
+pub use command::{MAX_ROTORS, RotorCommands, ThrustRates, Wrench};
+pub use odometry::{Odometry, OdometrySource};
+pub use reference::{FlatOutput, Reference};
+pub use sensors::{BaroSample, ImuSample, MagSample, RotorFeedback};
+pub use state::VehicleState;

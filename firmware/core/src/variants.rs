@@ -1,0 +1,221 @@
+//! Run-time selection among the implementations compiled in.
+//!
+//! Cargo features choose at build time which implementations exist (`outer-geometric`, `inner-pid`,
+//! `estimator-truth`, …). Each node has a *kind* enum that names every implementation the project
+//! knows, compiled in or not, so a request for one that is missing can say so, and a *variant* enum
+//! that holds only what is compiled in. Dispatch is written once per node, in `as_dyn`/`as_dyn_mut`.
+
+use crate::graph::{Estimator, InnerController, OuterController};
+use crate::vehicle::VehicleParams;
+
+/// Why a variant could not be selected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SelectError {
+    /// No implementation has this name.
+    Unknown,
+    /// The implementation exists but this build does not include it.
+    NotCompiled,
+}
+
+macro_rules! kinds {
+    ($(#[$doc:meta])* $kind:ident { $($(#[$vdoc:meta])* $variant:ident = $name:literal, $feature:literal;)* }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum $kind {
+            $($(#[$vdoc])* $variant,)*
+        }
+
+        impl $kind {
+            /// Every implementation the project knows, compiled in or not.
+            pub const ALL: &'static [$kind] = &[$($kind::$variant,)*];
+
+            /// The command-line and protocol name.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $($kind::$variant => $name,)*
+                }
+            }
+
+            /// True when this build includes the implementation.
+            pub const fn is_compiled(self) -> bool {
+                match self {
+                    $($kind::$variant => cfg!(feature = $feature),)*
+                }
+            }
+
+            /// Looks a kind up by name; a known but missing one is [`SelectError::NotCompiled`].
+            pub fn from_name(name: &str) -> Result<$kind, SelectError> {
+                let kind = Self::ALL.iter().copied().find(|k| k.name() == name).ok_or(SelectError::Unknown)?;
+                if kind.is_compiled() { Ok(kind) } else { Err(SelectError::NotCompiled) }
+            }
+
+            /// The names of the compiled-in implementations.
+            pub fn compiled() -> impl Iterator<Item = $kind> {
+                Self::ALL.iter().copied().filter(|k| k.is_compiled())
+            }
+        }
+    };
+}
+
+kinds! {
+    /// Outer-loop implementations.
+    OuterKind {
+        /// Geometric SE(3) tracking with flatness feed-forward.
+        Geometric = "geometric", "outer-geometric";
+        /// Model predictive contour-tracking control.
+        Mpctc = "mpctc", "outer-mpctc";
+        /// Rigid-body nonlinear MPC.
+        Nmpc = "nmpc", "outer-nmpc";
+        /// Learned policy.
+        Nn = "nn", "outer-nn";
+    }
+}
+
+kinds! {
+    /// Inner-loop implementations.
+    InnerKind {
+        /// PID body-rate control.
+        Pid = "pid", "inner-pid";
+        /// Incremental nonlinear dynamic inversion.
+        Indi = "indi", "inner-indi";
+    }
+}
+
+kinds! {
+    /// Estimator implementations.
+    EstimatorKind {
+        /// Pass-through of the simulator's true state (diagnostic).
+        Truth = "truth", "estimator-truth";
+        /// Error-state Kalman filter.
+        Eskf = "eskf", "estimator-eskf";
+    }
+}
+
+/// The outer controllers compiled in.
+#[derive(Clone, Debug)]
+pub enum OuterVariant {
+    /// See [`crate::control::outer::GeometricController`].
+    #[cfg(feature = "outer-geometric")]
+    Geometric(crate::control::outer::GeometricController),
+}
+
+/// The inner controllers compiled in.
+#[derive(Clone, Debug)]
+pub enum InnerVariant {
+    /// See [`crate::control::inner::PidRateController`].
+    #[cfg(feature = "inner-pid")]
+    Pid(crate::control::inner::PidRateController),
+}
+
+/// The estimators compiled in.
+#[derive(Clone, Debug)]
+pub enum EstimatorVariant {
+    /// See [`crate::estimation::TruthEstimator`].
+    #[cfg(feature = "estimator-truth")]
+    Truth(crate::estimation::TruthEstimator),
+}
+
+impl OuterVariant {
+    /// A default-tuned instance of `kind`, or `None` if it is not compiled in.
+    pub fn new(kind: OuterKind, vehicle: &VehicleParams) -> Option<Self> {
+        let _ = vehicle;
+        match kind {
+            #[cfg(feature = "outer-geometric")]
+            OuterKind::Geometric => Some(OuterVariant::Geometric(crate::control::outer::GeometricController::new(
+                *vehicle,
+                Default::default(),
+            ))),
+            _ => None,
+        }
+    }
+    /// Which kind this is.
+    pub fn kind(&self) -> OuterKind {
+        match *self {
+            #[cfg(feature = "outer-geometric")]
+            OuterVariant::Geometric(_) => OuterKind::Geometric,
+        }
+    }
+    /// The controller behind the trait.
+    pub fn as_dyn_mut(&mut self) -> &mut dyn OuterController {
+        match *self {
+            #[cfg(feature = "outer-geometric")]
+            OuterVariant::Geometric(ref mut c) => c,
+        }
+    }
+}
+
+impl InnerVariant {
+    /// A default-tuned instance of `kind`, or `None` if it is not compiled in.
+    pub fn new(kind: InnerKind, vehicle: &VehicleParams) -> Option<Self> {
+        let _ = vehicle;
+        match kind {
+            #[cfg(feature = "inner-pid")]
+            InnerKind::Pid => Some(InnerVariant::Pid(crate::control::inner::PidRateController::new(
+                vehicle,
+                Default::default(),
+            ))),
+            _ => None,
+        }
+    }
+    /// Which kind this is.
+    pub fn kind(&self) -> InnerKind {
+        match *self {
+            #[cfg(feature = "inner-pid")]
+            InnerVariant::Pid(_) => InnerKind::Pid,
+        }
+    }
+    /// The controller behind the trait.
+    pub fn as_dyn_mut(&mut self) -> &mut dyn InnerController {
+        match *self {
+            #[cfg(feature = "inner-pid")]
+            InnerVariant::Pid(ref mut c) => c,
+        }
+    }
+}
+
+impl EstimatorVariant {
+    /// A default-tuned instance of `kind`, or `None` if it is not compiled in.
+    pub fn new(kind: EstimatorKind, vehicle: &VehicleParams) -> Option<Self> {
+        let _ = vehicle;
+        match kind {
+            #[cfg(feature = "estimator-truth")]
+            EstimatorKind::Truth => Some(EstimatorVariant::Truth(crate::estimation::TruthEstimator::new())),
+            _ => None,
+        }
+    }
+    /// Which kind this is.
+    pub fn kind(&self) -> EstimatorKind {
+        match *self {
+            #[cfg(feature = "estimator-truth")]
+            EstimatorVariant::Truth(_) => EstimatorKind::Truth,
+        }
+    }
+    /// The estimator behind the trait.
+    pub fn as_dyn(&self) -> &dyn Estimator {
+        match *self {
+            #[cfg(feature = "estimator-truth")]
+            EstimatorVariant::Truth(ref e) => e,
+        }
+    }
+    /// The estimator behind the trait, mutably.
+    pub fn as_dyn_mut(&mut self) -> &mut dyn Estimator {
+        match *self {
+            #[cfg(feature = "estimator-truth")]
+            EstimatorVariant::Truth(ref mut e) => e,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_resolve_and_missing_ones_say_so() {
+        assert_eq!(OuterKind::from_name("geometric"), Ok(OuterKind::Geometric));
+        assert_eq!(OuterKind::from_name("mpctc"), Err(SelectError::NotCompiled));
+        assert_eq!(OuterKind::from_name("lqr"), Err(SelectError::Unknown));
+        assert_eq!(InnerKind::from_name("pid"), Ok(InnerKind::Pid));
+        assert!(EstimatorKind::compiled().any(|k| k == EstimatorKind::Truth));
+    }
+}

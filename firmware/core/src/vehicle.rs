@@ -1,0 +1,218 @@
+//! The vehicle description: mass, inertia, rotor geometry, motor model and limits.
+//!
+//! The default ([`VehicleParams::reference`]) is the paper's vehicle (data from the public cybflight
+//! configuration, Apache-2.0, see `docs/attribution.md`): 0.60 kg, thrust-to-weight 8.2, X layout.
+//!
+//! ## Motor and rotor model (shared by the simulator and the allocation)
+//!
+//! - Steady-state speed from the normalised command `u ∈ [0, 1]`:
+//!   `ω_ss(u) = ω_idle + (ω_max − ω_idle)·(α·u + (1 − α)·u²)`, α = [`MotorModel::linearity`].
+//! - First-order lag: `ω̇ = (ω_ss − ω)/τ`.
+//! - Thrust `T = c_T·ω²` along body +z; reaction torque about body z `= ±k_m·T`, positive for a
+//!   rotor spinning clockwise seen from above ([`Spin::Cw`]).
+//! - Rotor drag (body x/y): `F = −k_rd ⊙ v_body,xy · Σ ω_i`; body drag `F = −c_bd ⊙ v_body·|v_body|`.
+
+use crate::frames::{Body, Vec3};
+use crate::types::MAX_ROTORS;
+use nalgebra::Vector3;
+
+/// Standard gravity [m/s²].
+pub const GRAVITY_MPS2: f32 = 9.81;
+
+/// Spin direction of a rotor, seen from above (looking down body −z).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Spin {
+    /// Clockwise: reaction torque on the body is +z (counter-clockwise).
+    Cw,
+    /// Counter-clockwise: reaction torque on the body is −z.
+    Ccw,
+}
+
+impl Spin {
+    /// Sign of the reaction torque about body +z.
+    pub fn yaw_sign(self) -> f32 {
+        match self {
+            Spin::Cw => 1.0,
+            Spin::Ccw => -1.0,
+        }
+    }
+}
+
+/// One rotor: where it is and which way it turns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rotor {
+    /// Hub position relative to the centre of mass, body FLU [m].
+    pub position_m: Vec3<Body>,
+    /// Spin direction.
+    pub spin: Spin,
+}
+
+/// Motor and propeller model, identical for every rotor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotorModel {
+    /// Thrust coefficient `c_T` in `T = c_T·ω²` [N·s²/rad²].
+    pub thrust_coeff_n_s2: f32,
+    /// Yaw torque per unit thrust `k_m` [m].
+    pub torque_per_thrust_m: f32,
+    /// First-order time constant τ of the rotor speed [s].
+    pub time_constant_s: f32,
+    /// Speed at full command [rad/s].
+    pub omega_max_radps: f32,
+    /// Speed at zero command while armed [rad/s].
+    pub omega_idle_radps: f32,
+    /// Linear share α of the command-to-speed curve, in `[0, 1]`.
+    pub linearity: f32,
+}
+
+impl MotorModel {
+    /// Steady-state rotor speed for a command `u` (clamped to `[0, 1]`) [rad/s].
+    pub fn steady_speed_radps(&self, u: f32) -> f32 {
+        let u = u.clamp(0.0, 1.0);
+        let a = self.linearity;
+        self.omega_idle_radps + (self.omega_max_radps - self.omega_idle_radps) * (a * u + (1.0 - a) * u * u)
+    }
+
+    /// Inverse of [`steady_speed_radps`](Self::steady_speed_radps): the command that holds `omega`,
+    /// clamped to `[0, 1]`.
+    pub fn command_for_speed(&self, omega_radps: f32) -> f32 {
+        let span = self.omega_max_radps - self.omega_idle_radps;
+        if span.is_nan() || span <= 0.0 || !omega_radps.is_finite() {
+            return 0.0;
+        }
+        let s = ((omega_radps - self.omega_idle_radps) / span).clamp(0.0, 1.0);
+        let a = self.linearity;
+        let b = 1.0 - a;
+        // Solve b·u² + a·u − s = 0 for the root in [0, 1].
+        let u = if b < 1e-6 { s / a.max(1e-6) } else { (-a + libm::sqrtf(a * a + 4.0 * b * s)) / (2.0 * b) };
+        u.clamp(0.0, 1.0)
+    }
+
+    /// Thrust at rotor speed `omega` [N].
+    pub fn thrust_n(&self, omega_radps: f32) -> f32 {
+        self.thrust_coeff_n_s2 * omega_radps * omega_radps
+    }
+
+    /// Rotor speed that makes `thrust` (negative clamps to zero) [rad/s].
+    pub fn speed_for_thrust_radps(&self, thrust_n: f32) -> f32 {
+        libm::sqrtf(thrust_n.max(0.0) / self.thrust_coeff_n_s2)
+    }
+
+    /// Largest thrust of one rotor [N].
+    pub fn max_thrust_n(&self) -> f32 {
+        self.thrust_n(self.omega_max_radps)
+    }
+
+    /// Smallest thrust of one armed rotor [N].
+    pub fn min_thrust_n(&self) -> f32 {
+        self.thrust_n(self.omega_idle_radps)
+    }
+}
+
+/// Everything the core and the simulator need to know about the airframe.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VehicleParams {
+    /// Mass [kg].
+    pub mass_kg: f32,
+    /// Principal moments of inertia about body x, y, z [kg·m²].
+    pub inertia_kgm2: Vector3<f32>,
+    /// Number of rotors in use (≤ [`MAX_ROTORS`]).
+    pub rotor_count: usize,
+    /// Rotors, in motor-output order; slots past `rotor_count` are ignored.
+    pub rotors: [Rotor; MAX_ROTORS],
+    /// Motor model, shared by all rotors.
+    pub motor: MotorModel,
+    /// Rotor-drag coefficients for body x and y [N/(m/s)/(rad/s)], summed over rotor speeds.
+    pub rotor_drag_coeff: [f32; 2],
+    /// Quadratic body-drag coefficients for body x, y, z [N/(m/s)²].
+    pub body_drag_coeff: Vector3<f32>,
+    /// Body-rate command limits about x, y, z [rad/s].
+    pub max_body_rate_radps: Vector3<f32>,
+}
+
+impl VehicleParams {
+    /// The paper's reference vehicle.
+    ///
+    /// Rotors at (±0.069, ±0.089) m, X layout, Betaflight order: 0 rear-right (CW), 1 front-right
+    /// (CCW), 2 rear-left (CCW), 3 front-left (CW). 12 N per rotor at full command, so thrust-to-weight
+    /// 8.2.
+    pub const fn reference() -> Self {
+        const UNUSED: Rotor = Rotor { position_m: Vec3::new(0.0, 0.0, 0.0), spin: Spin::Cw };
+        VehicleParams {
+            mass_kg: 0.60,
+            inertia_kgm2: Vector3::new(1.283e-3, 1.470e-3, 1.389e-3),
+            rotor_count: 4,
+            rotors: [
+                Rotor { position_m: Vec3::new(-0.069, -0.089, 0.0), spin: Spin::Cw },
+                Rotor { position_m: Vec3::new(0.069, -0.089, 0.0), spin: Spin::Ccw },
+                Rotor { position_m: Vec3::new(-0.069, 0.089, 0.0), spin: Spin::Ccw },
+                Rotor { position_m: Vec3::new(0.069, 0.089, 0.0), spin: Spin::Cw },
+                UNUSED,
+                UNUSED,
+                UNUSED,
+                UNUSED,
+            ],
+            motor: MotorModel {
+                thrust_coeff_n_s2: 1.06e-6,
+                torque_per_thrust_m: 0.022,
+                time_constant_s: 0.025,
+                omega_max_radps: 3365.0,
+                omega_idle_radps: 150.0,
+                linearity: 0.6,
+            },
+            rotor_drag_coeff: [3.8e-5, 3.4e-5],
+            body_drag_coeff: Vector3::new(4.8e-3, 6.0e-3, 6.0e-3),
+            max_body_rate_radps: Vector3::new(10.0, 10.0, 6.0),
+        }
+    }
+
+    /// The rotors in use.
+    pub fn active_rotors(&self) -> &[Rotor] {
+        &self.rotors[..self.rotor_count.min(MAX_ROTORS)]
+    }
+
+    /// Weight `m·g` [N].
+    pub fn weight_n(&self) -> f32 {
+        self.mass_kg * GRAVITY_MPS2
+    }
+
+    /// Largest collective thrust [N].
+    pub fn max_collective_thrust_n(&self) -> f32 {
+        self.motor.max_thrust_n() * self.rotor_count as f32
+    }
+
+    /// Thrust-to-weight ratio at full command.
+    pub fn thrust_to_weight(&self) -> f32 {
+        self.max_collective_thrust_n() / self.weight_n()
+    }
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        Self::reference()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn reference_vehicle_matches_the_paper() {
+        let v = VehicleParams::reference();
+        assert_relative_eq!(v.thrust_to_weight(), 8.2, epsilon = 0.05);
+        assert_relative_eq!(v.motor.max_thrust_n(), 12.0, epsilon = 0.05);
+    }
+
+    #[test]
+    fn command_curve_inverts() {
+        let m = VehicleParams::reference().motor;
+        for i in 0..=20 {
+            let u = i as f32 / 20.0;
+            assert_relative_eq!(m.command_for_speed(m.steady_speed_radps(u)), u, epsilon = 1e-4);
+        }
+        assert_eq!(m.command_for_speed(-5.0), 0.0);
+        assert_eq!(m.command_for_speed(1e9), 1.0);
+        assert_eq!(m.command_for_speed(f32::NAN), 0.0);
+    }
+}

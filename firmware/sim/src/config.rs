@@ -1,0 +1,154 @@
+//! Simulator configuration and its validation.
+
+use crate::ground::GroundConfig;
+use crate::sensors::SensorsConfig;
+use crate::wind::WindConfig;
+use core::fmt;
+use cyb_core::types::MAX_ROTORS;
+use cyb_core::vehicle::VehicleParams;
+use nalgebra::Vector3;
+
+/// Where and how the vehicle starts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InitialState {
+    /// Position, world ENU [m]; `z = 0` rests on the floor.
+    pub position_m: Vector3<f64>,
+    /// Heading of body x from east, counter-clockwise [rad]; the vehicle starts level.
+    pub yaw_rad: f64,
+    /// Velocity, world [m/s].
+    pub velocity_mps: Vector3<f64>,
+    /// Angular rate, body axes [rad/s].
+    pub body_rate_radps: Vector3<f64>,
+    /// Speed of every rotor [rad/s] (e.g. the hover speed to start in hover).
+    pub rotor_speed_radps: f64,
+}
+
+impl Default for InitialState {
+    fn default() -> Self {
+        Self {
+            position_m: Vector3::zeros(),
+            yaw_rad: 0.0,
+            velocity_mps: Vector3::zeros(),
+            body_rate_radps: Vector3::zeros(),
+            rotor_speed_radps: 0.0,
+        }
+    }
+}
+
+/// Everything that defines a run. Same config (seed included) → bit-identical run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimConfig {
+    /// Physics (integration) rate [Hz]; the step is rounded to whole microseconds. Default 1 kHz.
+    pub physics_rate_hz: f64,
+    /// The airframe, shared with the core's controllers.
+    pub vehicle: VehicleParams,
+    /// Rotor and body drag on (off for conservation tests).
+    pub drag_enabled: bool,
+    /// Wind (default: none).
+    pub wind: WindConfig,
+    /// Floor at `z = 0`.
+    pub ground: GroundConfig,
+    /// Sensor suite.
+    pub sensors: SensorsConfig,
+    /// Initial state (default: resting on the floor at the origin, nose east, rotors stopped).
+    pub initial: InitialState,
+    /// Master seed of every noise stream.
+    pub seed: u64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            physics_rate_hz: 1000.0,
+            vehicle: VehicleParams::reference(),
+            drag_enabled: true,
+            wind: WindConfig::default(),
+            ground: GroundConfig::default(),
+            sensors: SensorsConfig::default(),
+            initial: InitialState::default(),
+            seed: 1,
+        }
+    }
+}
+
+/// A configuration the simulator refuses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ConfigError {
+    /// The physics rate is not finite and positive, or its period rounds below 1 µs.
+    PhysicsRate(f64),
+    /// `rotor_count` exceeds the core's limit.
+    RotorCount(usize),
+    /// Mass or inertia not finite and positive.
+    MassOrInertia,
+    /// Motor time constant not finite and positive [s].
+    MotorTimeConstant(f64),
+    /// An initial value is not finite.
+    NonFiniteInitialState,
+    /// The initial position is below the floor [m].
+    BelowFloor(f64),
+    /// An enabled sensor has a rate that is not finite and positive, or a negative latency.
+    SensorTiming(&'static str),
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ConfigError::PhysicsRate(r) => {
+                write!(f, "physics rate {r} Hz: need a finite rate in (0, 1e6] Hz")
+            }
+            ConfigError::RotorCount(n) => write!(f, "rotor count {n}: at most {MAX_ROTORS}"),
+            ConfigError::MassOrInertia => write!(f, "mass and inertia must be finite and positive"),
+            ConfigError::MotorTimeConstant(t) => write!(f, "motor time constant {t} s: must be positive"),
+            ConfigError::NonFiniteInitialState => write!(f, "initial state has a non-finite value"),
+            ConfigError::BelowFloor(z) => write!(f, "initial z = {z} m is below the floor (z = 0)"),
+            ConfigError::SensorTiming(s) => {
+                write!(f, "{s}: rate must be finite and positive, latency non-negative")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+impl SimConfig {
+    /// Physics step [µs], or the error that makes it invalid.
+    pub fn physics_period_us(&self) -> Result<u64, ConfigError> {
+        let r = self.physics_rate_hz;
+        if !(r.is_finite() && r > 0.0 && r <= 1.0e6) {
+            return Err(ConfigError::PhysicsRate(r));
+        }
+        Ok(((1.0e6 / r).round() as u64).max(1))
+    }
+
+    /// Checks every field the simulator relies on.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.physics_period_us()?;
+        let v = &self.vehicle;
+        if v.rotor_count > MAX_ROTORS {
+            return Err(ConfigError::RotorCount(v.rotor_count));
+        }
+        let positive = |x: f32| x.is_finite() && x > 0.0;
+        if !positive(v.mass_kg) || !v.inertia_kgm2.iter().all(|j| positive(*j)) {
+            return Err(ConfigError::MassOrInertia);
+        }
+        if !positive(v.motor.time_constant_s) {
+            return Err(ConfigError::MotorTimeConstant(f64::from(v.motor.time_constant_s)));
+        }
+        let i = &self.initial;
+        let finite = i
+            .position_m
+            .iter()
+            .chain(i.velocity_mps.iter())
+            .chain(i.body_rate_radps.iter())
+            .all(|x| x.is_finite())
+            && i.yaw_rad.is_finite()
+            && i.rotor_speed_radps.is_finite();
+        if !finite {
+            return Err(ConfigError::NonFiniteInitialState);
+        }
+        if self.ground.enabled && i.position_m.z < 0.0 {
+            return Err(ConfigError::BelowFloor(i.position_m.z));
+        }
+        self.sensors.validate()
+    }
+}

@@ -1,0 +1,239 @@
+//! The simulator facade: one fixed physics step per call, truth and sensor samples out.
+//!
+//! Each [`Simulator::step`], over `h = 1/physics_rate` (whole microseconds):
+//!
+//! 1. rotor targets from the command (`MotorModel::steady_speed_radps`, zero when disarmed);
+//! 2. wind advances one step;
+//! 3. one RK4 step of the rigid body, the loads at each stage being rotor thrust and torque at the
+//!    exact lag solution for that stage's time, plus drag on the air-relative velocity;
+//! 4. rotor speeds advance to the end of the step (exact exponential);
+//! 5. ground contact is resolved (clamp, impulse, friction, touchdown and crash records);
+//! 6. the truth is refreshed: `p̈` = the free acceleration at the new state plus the floor's velocity
+//!    change divided by `h`;
+//! 7. every sensor due at the new time samples the truth into its delay line.
+//!
+//! Nothing in a step allocates or panics.
+
+use crate::aero::DragModel;
+use crate::config::{ConfigError, SimConfig};
+use crate::ground::{Crash, Ground, Touchdown};
+use crate::rigid_body::{
+    GRAVITY_MPS2, Loads, MassProperties, RigidBody, RigidBodyState, RkStage, linear_acceleration_mps2,
+};
+use crate::rotors::{RotorLag, RotorSpeeds, Rotors};
+use crate::sensors::{SensorEvents, SensorSuite};
+use crate::truth::Truth;
+use crate::wind::WindModel;
+use cyb_core::time::TimeUs;
+use cyb_core::types::{RotorCommands, VehicleState};
+use nalgebra::{UnitQuaternion, Vector3};
+
+/// The simulated world: one vehicle, its air, its floor and its sensors.
+#[derive(Clone, Debug)]
+pub struct Simulator {
+    config: SimConfig,
+    period_us: u64,
+    dt_s: f64,
+    time: TimeUs,
+    body: RigidBody,
+    rotors: Rotors,
+    lag: RotorLag,
+    drag: DragModel,
+    wind: WindModel,
+    ground: Ground,
+    sensors: SensorSuite,
+    truth: Truth,
+    invalid_throttle_count: u64,
+}
+
+/// Everything a load evaluation needs, borrowed from the simulator.
+struct LoadModel<'a> {
+    rotors: &'a Rotors,
+    drag: &'a DragModel,
+    wind_mps: Vector3<f64>,
+}
+
+impl LoadModel<'_> {
+    /// Rotor thrust and torque plus drag at `state`, rotor speeds `speeds`.
+    fn loads(&self, state: &RigidBodyState, speeds: &RotorSpeeds) -> (Loads, f64) {
+        let rw = self.rotors.wrench(speeds);
+        let air_body_mps = state.attitude.inverse_transform_vector(&(state.velocity_mps - self.wind_mps));
+        let force_body_n =
+            Vector3::new(0.0, 0.0, rw.thrust_n) + self.drag.force_body_n(&air_body_mps, rw.speed_sum_radps);
+        (
+            Loads { force_world_n: state.attitude * force_body_n, torque_body_nm: rw.torque_body_nm },
+            rw.thrust_n,
+        )
+    }
+}
+
+impl Simulator {
+    /// A simulator in the initial state of `config`, at time zero.
+    pub fn new(config: SimConfig) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let period_us = config.physics_period_us()?;
+        let dt_s = period_us as f64 * 1e-6;
+        let init = &config.initial;
+        let state = RigidBodyState {
+            position_m: init.position_m,
+            velocity_mps: init.velocity_mps,
+            attitude: UnitQuaternion::from_euler_angles(0.0, 0.0, init.yaw_rad),
+            body_rate_radps: init.body_rate_radps,
+        };
+        let vehicle = &config.vehicle;
+        let rotors = Rotors::new(vehicle, init.rotor_speed_radps.max(0.0));
+        let mut sim = Self {
+            period_us,
+            dt_s,
+            time: TimeUs::ZERO,
+            body: RigidBody::new(state, MassProperties::from_vehicle(vehicle)),
+            rotors,
+            lag: RotorLag::new(f64::from(vehicle.motor.time_constant_s), dt_s),
+            drag: DragModel::new(vehicle, config.drag_enabled),
+            wind: WindModel::new(&config.wind, dt_s, config.seed),
+            ground: Ground::new(config.ground, init.position_m.z <= 0.0),
+            sensors: SensorSuite::new(&config.sensors, period_us, init.position_m.z, config.seed),
+            truth: Truth {
+                time: TimeUs::ZERO,
+                position_m: state.position_m,
+                velocity_mps: state.velocity_mps,
+                attitude: state.attitude,
+                body_rate_radps: state.body_rate_radps,
+                acceleration_mps2: Vector3::zeros(),
+                specific_force_body_mps2: Vector3::zeros(),
+                rotor_speed_radps: *rotors.speeds_radps(),
+                rotor_count: rotors.count(),
+                thrust_n: 0.0,
+                wind_mps: Vector3::zeros(),
+            },
+            invalid_throttle_count: 0,
+            config,
+        };
+        sim.refresh_truth(Vector3::zeros());
+        Ok(sim)
+    }
+
+    /// Advances the world by one physics step under `cmd` (held constant over the step).
+    pub fn step(&mut self, cmd: &RotorCommands) {
+        let (target, invalid) = self.rotors.target_speeds(cmd);
+        self.invalid_throttle_count = self.invalid_throttle_count.saturating_add(u64::from(invalid));
+        let start = *self.rotors.speeds_radps();
+        let mid = self.lag.speeds_at(&start, &target, RkStage::Mid);
+        let end = self.lag.speeds_at(&start, &target, RkStage::End);
+
+        self.wind.advance();
+        let model = LoadModel { rotors: &self.rotors, drag: &self.drag, wind_mps: self.wind.velocity_mps() };
+        self.body.step_rk4(self.dt_s, |state, stage| {
+            let speeds = match stage {
+                RkStage::Start => &start,
+                RkStage::Mid => &mid,
+                RkStage::End => &end,
+            };
+            model.loads(state, speeds).0
+        });
+        self.rotors.set_speeds_radps(&end);
+
+        self.time = TimeUs(self.time.0.saturating_add(self.period_us));
+        let contact_dv_mps = self.ground.resolve(&mut self.body.state, self.time);
+        self.refresh_truth(contact_dv_mps);
+        self.sensors.update(&self.truth);
+    }
+
+    /// Recomputes the truth at the current state; `contact_dv_mps` is the floor's velocity change in
+    /// the last step (world).
+    fn refresh_truth(&mut self, contact_dv_mps: Vector3<f64>) {
+        let model = LoadModel { rotors: &self.rotors, drag: &self.drag, wind_mps: self.wind.velocity_mps() };
+        let s = self.body.state;
+        let (loads, thrust_n) = model.loads(&s, self.rotors.speeds_radps());
+        let mut accel = linear_acceleration_mps2(self.body.mass.mass_kg, &loads.force_world_n);
+        if self.ground.in_contact() {
+            accel += contact_dv_mps / self.dt_s;
+            // The floor cannot pull: a body on it does not accelerate downwards.
+            accel.z = accel.z.max(0.0);
+        }
+        let t = &mut self.truth;
+        t.time = self.time;
+        t.position_m = s.position_m;
+        t.velocity_mps = s.velocity_mps;
+        t.attitude = s.attitude;
+        t.body_rate_radps = s.body_rate_radps;
+        t.acceleration_mps2 = accel;
+        t.specific_force_body_mps2 =
+            s.attitude.inverse_transform_vector(&(accel + Vector3::new(0.0, 0.0, GRAVITY_MPS2)));
+        t.rotor_speed_radps = *self.rotors.speeds_radps();
+        t.thrust_n = thrust_n;
+        t.wind_mps = model.wind_mps;
+    }
+
+    /// Clears `out` and fills it with every sensor sample delivered by the current time.
+    pub fn poll_sensors(&mut self, out: &mut SensorEvents) {
+        out.clear();
+        self.sensors.drain(self.time, out);
+    }
+
+    /// Current simulated time.
+    pub fn time(&self) -> TimeUs {
+        self.time
+    }
+
+    /// Physics step [µs].
+    pub fn physics_period_us(&self) -> u64 {
+        self.period_us
+    }
+
+    /// The true state in the core's (f32) type; `acceleration_mps2` is the kinematic `p̈`.
+    pub fn truth(&self) -> VehicleState {
+        self.truth.to_vehicle_state()
+    }
+
+    /// The true state in `f64`, with specific force, rotor speeds, thrust and wind.
+    pub fn truth_f64(&self) -> &Truth {
+        &self.truth
+    }
+
+    /// The rigid body (state and mass properties), e.g. for energy and momentum checks.
+    pub fn body(&self) -> &RigidBody {
+        &self.body
+    }
+
+    /// Rotor speeds of the rotors in use [rad/s].
+    pub fn rotor_speeds_radps(&self) -> &[f64] {
+        let n = self.rotors.count();
+        self.rotors.speeds_radps().get(..n).unwrap_or(&[])
+    }
+
+    /// The rotor model (thrust per speed, wrench).
+    pub fn rotors(&self) -> &Rotors {
+        &self.rotors
+    }
+
+    /// The first crash, if any (latched).
+    pub fn crash(&self) -> Option<Crash> {
+        self.ground.crash()
+    }
+
+    /// The most recent touchdown, if any.
+    pub fn last_touchdown(&self) -> Option<Touchdown> {
+        self.ground.last_touchdown()
+    }
+
+    /// True while the vehicle rests on the floor.
+    pub fn on_ground(&self) -> bool {
+        self.ground.in_contact()
+    }
+
+    /// The sensor suite (biases, sample and drop counts).
+    pub fn sensors(&self) -> &SensorSuite {
+        &self.sensors
+    }
+
+    /// Throttle values that were not finite and were taken as zero, since start.
+    pub fn invalid_throttle_count(&self) -> u64 {
+        self.invalid_throttle_count
+    }
+
+    /// The configuration this run was built from.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+}

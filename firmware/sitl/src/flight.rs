@@ -1,0 +1,253 @@
+//! One headless SITL flight: takeoff → hover → mission → land, in lockstep.
+
+use crate::metrics::{ErrorStats, PlannedPath};
+use crate::report::FlightReport;
+use cyb_core::graph::Trajectory;
+use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
+use cyb_core::supervisor::FlightMode;
+use cyb_core::time::TimeUs;
+use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
+use cyb_missions::{FlightPlan, FlightPlanOptions, Mission};
+use cyb_sim::{SensorEvent, SensorEvents, SimConfig, Simulator};
+use nalgebra::Vector3;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Everything that defines one flight.
+#[derive(Clone, Debug)]
+pub struct FlightOptions {
+    /// Master seed of every noise source.
+    pub seed: u64,
+    /// Flight-graph implementations.
+    pub selection: Selection,
+    /// Loop rates.
+    pub stack: StackConfig,
+    /// Simulator configuration (its `seed` is overwritten by [`FlightOptions::seed`]).
+    pub sim: SimConfig,
+    /// Takeoff, hover and landing timing.
+    pub plan: FlightPlanOptions,
+    /// Time on the ground before arming [s].
+    pub arm_delay_s: f64,
+    /// Extra time allowed after the plan ends before the flight counts as not completed [s].
+    pub overtime_s: f64,
+    /// Record the true and estimated state every physics step (for replay tests and logs).
+    pub record_trace: bool,
+}
+
+impl Default for FlightOptions {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            selection: Selection {
+                outer: OuterKind::Geometric,
+                inner: InnerKind::Pid,
+                estimator: EstimatorKind::Truth,
+            },
+            stack: StackConfig::default(),
+            sim: SimConfig::default(),
+            plan: FlightPlanOptions::default(),
+            arm_delay_s: 0.2,
+            overtime_s: 5.0,
+            record_trace: false,
+        }
+    }
+}
+
+/// One recorded physics step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TraceSample {
+    /// Simulation time.
+    pub time: TimeUs,
+    /// True position, world ENU [m].
+    pub true_position_m: Vector3<f64>,
+    /// Estimated position, world ENU [m] (NaN before the estimator initialises).
+    pub estimated_position_m: Vector3<f64>,
+    /// Rotor commands sent.
+    pub throttle: [f32; 4],
+}
+
+/// A finished flight: its report and, when asked for, its trace.
+#[derive(Clone, Debug)]
+pub struct FlightOutcome {
+    /// The summary.
+    pub report: FlightReport,
+    /// The per-step trace (empty unless [`FlightOptions::record_trace`]).
+    pub trace: Vec<TraceSample>,
+}
+
+/// Why a flight could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum FlightError {
+    /// The mission file is missing or malformed.
+    #[error(transparent)]
+    Mission(#[from] cyb_missions::MissionError),
+    /// The mission cannot be planned.
+    #[error("{path}: {source}")]
+    Plan {
+        /// Mission file.
+        path: PathBuf,
+        /// What went wrong.
+        source: cyb_missions::PlanError,
+    },
+    /// The simulator configuration is invalid.
+    #[error("simulator: {0}")]
+    Sim(String),
+    /// The flight stack cannot be built.
+    #[error("flight stack: {0}")]
+    Stack(cyb_core::scheduler::StackError),
+}
+
+/// Loads, plans and flies the mission at `path`.
+pub fn fly_file(path: &Path, options: &FlightOptions) -> Result<FlightOutcome, FlightError> {
+    let mission = cyb_missions::load(path)?;
+    let plan = cyb_missions::plan_flight(&mission, &options.plan)
+        .map_err(|source| FlightError::Plan { path: path.to_path_buf(), source })?;
+    fly(&mission, &plan, options)
+}
+
+/// Flies a planned mission.
+pub fn fly(mission: &Mission, plan: &FlightPlan, options: &FlightOptions) -> Result<FlightOutcome, FlightError> {
+    let start = &mission.start_m;
+    let mut sim_config = options.sim.clone();
+    sim_config.seed = options.seed;
+    sim_config.initial.position_m = Vector3::new(start[0], start[1], 0.0);
+    let mut sim = Simulator::new(sim_config).map_err(|e| FlightError::Sim(e.to_string()))?;
+    let vehicle = sim.config().vehicle;
+    let mut stack = FlightStack::new(vehicle, options.stack, options.selection).map_err(FlightError::Stack)?;
+    // A fresh stack is disarmed, so loading cannot be refused.
+    let _ = stack.load_trajectory(&plan.trajectory);
+
+    let uses_truth = options.selection.estimator == EstimatorKind::Truth;
+    let arm_at = TimeUs::from_secs_f64(options.arm_delay_s);
+    let deadline = TimeUs::from_secs_f64(options.arm_delay_s + plan.trajectory.duration_s() as f64 + options.overtime_s);
+    let mission_window = (plan.mission_start_s as f64, plan.mission_end_s as f64);
+
+    let mut events = SensorEvents::new();
+    let mut armed_at: Option<TimeUs> = None;
+    let mut estimated = Vec::new();
+    let mut truth_positions = Vec::new();
+    let mut max_speed_mps: f64 = 0.0;
+    let mut arm_refusals = 0u32;
+    let mut trace = Vec::new();
+
+    let wall = Instant::now();
+    loop {
+        let now = sim.time();
+        events.clear();
+        sim.poll_sensors(&mut events);
+        for ev in events.iter() {
+            match ev {
+                SensorEvent::Imu(s) => stack.on_imu(s),
+                SensorEvent::Baro(s) => stack.on_baro(s),
+                SensorEvent::Mag(s) => stack.on_mag(s),
+                SensorEvent::RotorFeedback(s) => stack.on_rotor_feedback(s),
+                SensorEvent::Odometry(s) => stack.on_odometry(s),
+            }
+        }
+        if uses_truth {
+            stack.on_ground_truth(&sim.truth());
+        }
+        if armed_at.is_none() && now >= arm_at {
+            match stack.arm(now) {
+                Ok(()) => armed_at = Some(now),
+                Err(_) => arm_refusals += 1,
+            }
+        }
+        let commands = stack.tick(now);
+        sim.step(&commands);
+
+        let est = stack.state();
+        if let Some(t_arm) = armed_at {
+            let t_plan = now.secs_since(t_arm) as f64;
+            if t_plan >= mission_window.0 && t_plan <= mission_window.1 {
+                if let Some(s) = est {
+                    let p = s.position_m.raw();
+                    estimated.push(Vector3::new(p.x as f64, p.y as f64, p.z as f64));
+                    max_speed_mps = max_speed_mps.max(s.velocity_mps.norm() as f64);
+                }
+                truth_positions.push(sim.truth_f64().position_m);
+            }
+        }
+        if options.record_trace {
+            let e = est.map_or(Vector3::repeat(f64::NAN), |s| s.position_m.raw().map(|c| c as f64));
+            let mut throttle = [0.0; 4];
+            throttle.copy_from_slice(&commands.throttle[..4]);
+            trace.push(TraceSample { time: now, true_position_m: sim.truth_f64().position_m, estimated_position_m: e, throttle });
+        }
+
+        let flight_over = armed_at.is_some() && stack.mode() == FlightMode::Disarmed;
+        if sim.crash().is_some() || flight_over || now >= deadline {
+            break;
+        }
+    }
+    let wall_s = wall.elapsed().as_secs_f64();
+    let sim_s = sim.time().as_secs_f64();
+
+    // The planned path of the mission segment, sampled every millisecond.
+    let path = mission_path(plan);
+    let errors: Vec<f64> = estimated.iter().map(|p| path.distance_m(p)).collect();
+    let errors_true: Vec<f64> = truth_positions.iter().map(|p| path.distance_m(p)).collect();
+    let stats = ErrorStats::of(&errors);
+    let stats_true = ErrorStats::of(&errors_true);
+    let crash = sim.crash();
+    let mission_flown = armed_at.is_some_and(|t| {
+        sim.time().secs_since(t) as f64 >= mission_window.1 || stack.completed_flights() > 0
+    });
+    let sel = options.selection;
+    let report = FlightReport {
+        mission: mission.name.clone(),
+        outer: sel.outer.name().to_string(),
+        inner: sel.inner.name().to_string(),
+        estimator: sel.estimator.name().to_string(),
+        seed: options.seed,
+        completed: crash.is_none() && mission_flown && stack.completed_flights() > 0,
+        crashed: crash.is_some(),
+        crash_reason: crash.map(|c| c.to_string()),
+        duration_s: mission_window.1 - mission_window.0,
+        flight_time_s: armed_at.map_or(0.0, |t| sim.time().secs_since(t) as f64),
+        path_length_m: path.length_m(),
+        max_speed_mps,
+        ref_max_speed_mps: max_reference_speed(plan),
+        rms_error_m: stats.rms,
+        p95_error_m: stats.p95,
+        max_error_m: stats.max,
+        rms_error_true_m: stats_true.rms,
+        p95_error_true_m: stats_true.p95,
+        max_error_true_m: stats_true.max,
+        samples: stats.count,
+        realtime_factor: if wall_s > 0.0 { sim_s / wall_s } else { f64::INFINITY },
+        sim_time_s: sim_s,
+        wall_time_s: wall_s,
+        arm_refusals,
+        outer_fallbacks: stack.counters().outer_fallbacks,
+        inner_fallbacks: stack.counters().inner_fallbacks,
+        saturated_allocations: stack.counters().saturated_allocations,
+    };
+    Ok(FlightOutcome { report, trace })
+}
+
+/// The mission segment of the plan as a polyline sampled every millisecond.
+fn mission_path(plan: &FlightPlan) -> PlannedPath {
+    let (t0, t1) = (plan.mission_start_s as f64, plan.mission_end_s as f64);
+    let n = ((t1 - t0) / 1e-3).ceil().max(1.0) as usize;
+    let pts = (0..=n)
+        .map(|i| {
+            let t = (t0 + (t1 - t0) * i as f64 / n as f64) as f32;
+            let p = plan.trajectory.evaluate(t).position_m;
+            Vector3::new(p.x() as f64, p.y() as f64, p.z() as f64)
+        })
+        .collect();
+    PlannedPath::new(pts)
+}
+
+/// The largest planned speed in the mission segment [m/s].
+fn max_reference_speed(plan: &FlightPlan) -> f64 {
+    let (t0, t1) = (plan.mission_start_s, plan.mission_end_s);
+    let n = ((t1 - t0) / 1e-3).ceil().max(1.0) as usize;
+    (0..=n)
+        .map(|i| {
+            let t = (t0 + (t1 - t0) * i as f64 / n as f64) as f32;
+            plan.trajectory.evaluate(t).velocity_mps.norm() as f64
+        })
+        .fold(0.0, f64::max)
+}

@@ -1,0 +1,13 @@
+//! # cyb-sitl: software in the loop
+//!
+//! The real flight core ([`cyb_core::scheduler::FlightStack`]) flies against the quadrotor simulator
+//! ([`cyb_sim`]) in lockstep, as fast as the CPU allows. The SITL only supplies sensor samples and a
+//! clock and applies the rotor commands; it forks none of the flight logic.
+
+pub mod flight;
+pub mod metrics;
+pub mod report;
+pub mod selection;
+
+pub use flight::{FlightError, FlightOptions, FlightOutcome, TraceSample, fly, fly_file};
+pub use report::FlightReport;

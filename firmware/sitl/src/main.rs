@@ -1,0 +1,98 @@
+//! `cyb-sitl`: fly a mission headless against the simulator and print the result.
+
+use clap::{Parser, Subcommand};
+use cyb_core::scheduler::Selection;
+use cyb_sitl::{FlightOptions, fly_file, selection};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "cyb-sitl", version, about = "Cybflight software-in-the-loop: the real flight core against a quadrotor simulator")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Take off, hover, fly a mission, land, and print tracking metrics.
+    Fly(FlyArgs),
+    /// List the flight-graph implementations compiled into this build.
+    Variants,
+}
+
+#[derive(clap::Args)]
+struct FlyArgs {
+    /// Mission file: our TOML format or the paper's YAML format.
+    #[arg(long)]
+    mission: PathBuf,
+    /// Master seed of every noise source (same seed, same flight, bit for bit).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Outer controller (default: the configuration's).
+    #[arg(long)]
+    outer: Option<String>,
+    /// Inner controller (default: the configuration's).
+    #[arg(long)]
+    inner: Option<String>,
+    /// Estimator (default: the configuration's).
+    #[arg(long)]
+    estimator: Option<String>,
+    /// Physics rate [Hz] (at least 1000).
+    #[arg(long)]
+    physics_rate_hz: Option<f64>,
+    /// Print exactly one JSON object instead of a summary.
+    #[arg(long)]
+    json: bool,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Variants => {
+            use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
+            let list = |names: Vec<&str>| names.join(", ");
+            println!("outer:     {}", list(OuterKind::compiled().map(OuterKind::name).collect()));
+            println!("inner:     {}", list(InnerKind::compiled().map(InnerKind::name).collect()));
+            println!("estimator: {}", list(EstimatorKind::compiled().map(EstimatorKind::name).collect()));
+            ExitCode::SUCCESS
+        }
+        Command::Fly(args) => match run_fly(args) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(msg) => {
+                eprintln!("error: {msg}");
+                ExitCode::from(2)
+            }
+        },
+    }
+}
+
+fn run_fly(args: FlyArgs) -> Result<(), String> {
+    let mut options = FlightOptions { seed: args.seed, ..FlightOptions::default() };
+    let d = options.selection;
+    options.selection = Selection {
+        outer: args.outer.as_deref().map(selection::outer).transpose().map_err(|e| e.to_string())?.unwrap_or(d.outer),
+        inner: args.inner.as_deref().map(selection::inner).transpose().map_err(|e| e.to_string())?.unwrap_or(d.inner),
+        estimator: args
+            .estimator
+            .as_deref()
+            .map(selection::estimator)
+            .transpose()
+            .map_err(|e| e.to_string())?
+            .unwrap_or(d.estimator),
+    };
+    if let Some(rate) = args.physics_rate_hz {
+        if !(rate.is_finite() && (1000.0..=100_000.0).contains(&rate)) {
+            return Err(format!("--physics-rate-hz {rate}: must be between 1000 and 100000"));
+        }
+        options.sim.physics_rate_hz = rate;
+    }
+    let outcome = fly_file(&args.mission, &options).map_err(|e| e.to_string())?;
+    if args.json {
+        let json = serde_json::to_string(&outcome.report).map_err(|e| format!("report: {e}"))?;
+        println!("{json}");
+    } else {
+        println!("{}", outcome.report);
+    }
+    Ok(())
+}

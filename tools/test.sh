@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh machine: installs what it needs (quietly, idempotently), then
+# checks formatting and lints, proves the core builds for the Cortex-M7 without std, runs every test,
+# flies the reference missions against the acceptance bar and measures the SITL real-time factor.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "toolchain set-up"
+if ! rustup target list --installed 2>/dev/null | grep -qx thumbv7em-none-eabihf; then
+    rustup target add thumbv7em-none-eabihf >/dev/null
+fi
+rustup component list --installed 2>/dev/null | grep -q '^rustfmt' || rustup component add rustfmt >/dev/null
+rustup component list --installed 2>/dev/null | grep -q '^clippy' || rustup component add clippy >/dev/null
+if cargo nextest --version >/dev/null 2>&1; then runner=(cargo nextest run --workspace --no-fail-fast)
+else runner=(cargo test --workspace --no-fail-fast); fi
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "clippy (all targets, warnings are errors)"
+cargo clippy --workspace --all-targets --quiet -- -D warnings
+
+step "no_std core for thumbv7em-none-eabihf"
+cargo build --quiet -p cyb-core --target thumbv7em-none-eabihf --release
+
+step "tests"
+"${runner[@]}"
+
+step "doc tests"
+cargo test --workspace --doc --quiet
+
+step "reference missions against the acceptance bar (release)"
+cargo run --quiet --release -p cyb-tools --bin cyb-sweep -- --check
+
+step "SITL real-time factor (release)"
+cargo run --quiet --release -p cyb-tools --bin cyb-bench-rtf -- --runs 3
