@@ -21,7 +21,22 @@ pub struct PaperFlight {
 }
 
 /// The paper's flights keyed `shape/speed/variant` (e.g. `circle/slow/nominal`).
+///
+/// The upstream file writes missing statistics as bare `NaN`, which is not JSON; every `NaN` becomes `null`
+/// before parsing (no field read here is ever `NaN`).
 pub fn load(path: &Path) -> Result<BTreeMap<String, PaperFlight>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = text.replace("NaN", "null");
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_vendored_metrics_load_with_the_indoor_flights() {
+        let m = super::load(&crate::workspace_root().join("missions/reference/paper/metrics.json")).unwrap();
+        let circle = m.get("circle/slow/nominal").expect("circle/slow/nominal");
+        assert!((circle.contour_rmse_m - 0.111).abs() < 1e-3);
+        assert_eq!(m.keys().filter(|k| k.ends_with("/nominal")).count(), 12);
+    }
 }

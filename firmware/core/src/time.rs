@@ -22,11 +22,7 @@ impl TimeUs {
 
     /// From seconds since boot, rounded to the nearest microsecond; negative inputs clamp to zero.
     pub fn from_secs_f64(s: f64) -> TimeUs {
-        if s.is_finite() && s > 0.0 {
-            TimeUs((s * 1e6 + 0.5) as u64)
-        } else {
-            TimeUs(0)
-        }
+        if s.is_finite() && s > 0.0 { TimeUs((s * 1e6 + 0.5) as u64) } else { TimeUs(0) }
     }
 
     /// `self − earlier`, saturating at zero, in seconds.

@@ -121,10 +121,9 @@ impl OuterVariant {
         let _ = vehicle;
         match kind {
             #[cfg(feature = "outer-geometric")]
-            OuterKind::Geometric => Some(OuterVariant::Geometric(crate::control::outer::GeometricController::new(
-                *vehicle,
-                Default::default(),
-            ))),
+            OuterKind::Geometric => Some(OuterVariant::Geometric(
+                crate::control::outer::GeometricController::new(*vehicle, Default::default()),
+            )),
             _ => None,
         }
     }

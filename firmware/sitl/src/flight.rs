@@ -106,21 +106,27 @@ pub fn fly_file(path: &Path, options: &FlightOptions) -> Result<FlightOutcome, F
 }
 
 /// Flies a planned mission.
-pub fn fly(mission: &Mission, plan: &FlightPlan, options: &FlightOptions) -> Result<FlightOutcome, FlightError> {
+pub fn fly(
+    mission: &Mission,
+    plan: &FlightPlan,
+    options: &FlightOptions,
+) -> Result<FlightOutcome, FlightError> {
     let start = &mission.start_m;
-    let mut sim_config = options.sim.clone();
+    let mut sim_config = options.sim;
     sim_config.seed = options.seed;
     sim_config.initial.position_m = Vector3::new(start[0], start[1], 0.0);
     let mut sim = Simulator::new(sim_config).map_err(|e| FlightError::Sim(e.to_string()))?;
     let vehicle = sim.config().vehicle;
-    let mut stack = FlightStack::new(vehicle, options.stack, options.selection).map_err(FlightError::Stack)?;
+    let mut stack =
+        FlightStack::new(vehicle, options.stack, options.selection).map_err(FlightError::Stack)?;
     // A fresh stack is disarmed, so loading cannot be refused.
     let _ = stack.load_trajectory(&plan.trajectory);
 
     let uses_truth = options.selection.estimator == EstimatorKind::Truth;
     let arm_at = TimeUs::from_secs_f64(options.arm_delay_s);
-    let deadline = TimeUs::from_secs_f64(options.arm_delay_s + plan.trajectory.duration_s() as f64 + options.overtime_s);
-    let mission_window = (plan.mission_start_s as f64, plan.mission_end_s as f64);
+    let deadline =
+        TimeUs::from_secs_f64(options.arm_delay_s + plan.trajectory.duration_s() as f64 + options.overtime_s);
+    let mission_window = (plan.mission_start_s, plan.mission_end_s);
 
     let mut events = SensorEvents::new();
     let mut armed_at: Option<TimeUs> = None;
@@ -172,7 +178,12 @@ pub fn fly(mission: &Mission, plan: &FlightPlan, options: &FlightOptions) -> Res
             let e = est.map_or(Vector3::repeat(f64::NAN), |s| s.position_m.raw().map(|c| c as f64));
             let mut throttle = [0.0; 4];
             throttle.copy_from_slice(&commands.throttle[..4]);
-            trace.push(TraceSample { time: now, true_position_m: sim.truth_f64().position_m, estimated_position_m: e, throttle });
+            trace.push(TraceSample {
+                time: now,
+                true_position_m: sim.truth_f64().position_m,
+                estimated_position_m: e,
+                throttle,
+            });
         }
 
         let flight_over = armed_at.is_some() && stack.mode() == FlightMode::Disarmed;
@@ -228,7 +239,7 @@ pub fn fly(mission: &Mission, plan: &FlightPlan, options: &FlightOptions) -> Res
 
 /// The mission segment of the plan as a polyline sampled every millisecond.
 fn mission_path(plan: &FlightPlan) -> PlannedPath {
-    let (t0, t1) = (plan.mission_start_s as f64, plan.mission_end_s as f64);
+    let (t0, t1) = (plan.mission_start_s, plan.mission_end_s);
     let n = ((t1 - t0) / 1e-3).ceil().max(1.0) as usize;
     let pts = (0..=n)
         .map(|i| {

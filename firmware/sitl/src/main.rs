@@ -7,7 +7,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "cyb-sitl", version, about = "Cybflight software-in-the-loop: the real flight core against a quadrotor simulator")]
+#[command(
+    name = "cyb-sitl",
+    version,
+    about = "Cybflight software-in-the-loop: the real flight core against a quadrotor simulator"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -41,6 +45,12 @@ struct FlyArgs {
     /// Physics rate [Hz] (at least 1000).
     #[arg(long)]
     physics_rate_hz: Option<f64>,
+    /// Mean wind, world ENU, as `E,N,U` [m/s] (default: calm).
+    #[arg(long, value_name = "E,N,U")]
+    wind_mps: Option<String>,
+    /// 1-σ of the wind gusts on every axis [m/s] (default: none).
+    #[arg(long)]
+    gust_std_mps: Option<f64>,
     /// Print exactly one JSON object instead of a summary.
     #[arg(long)]
     json: bool,
@@ -71,8 +81,20 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
     let mut options = FlightOptions { seed: args.seed, ..FlightOptions::default() };
     let d = options.selection;
     options.selection = Selection {
-        outer: args.outer.as_deref().map(selection::outer).transpose().map_err(|e| e.to_string())?.unwrap_or(d.outer),
-        inner: args.inner.as_deref().map(selection::inner).transpose().map_err(|e| e.to_string())?.unwrap_or(d.inner),
+        outer: args
+            .outer
+            .as_deref()
+            .map(selection::outer)
+            .transpose()
+            .map_err(|e| e.to_string())?
+            .unwrap_or(d.outer),
+        inner: args
+            .inner
+            .as_deref()
+            .map(selection::inner)
+            .transpose()
+            .map_err(|e| e.to_string())?
+            .unwrap_or(d.inner),
         estimator: args
             .estimator
             .as_deref()
@@ -87,6 +109,15 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         }
         options.sim.physics_rate_hz = rate;
     }
+    if let Some(text) = &args.wind_mps {
+        options.sim.wind.mean_mps = parse_vec3(text).map_err(|e| format!("--wind-mps '{text}': {e}"))?;
+    }
+    if let Some(std) = args.gust_std_mps {
+        if !(std.is_finite() && (0.0..=20.0).contains(&std)) {
+            return Err(format!("--gust-std-mps {std}: must be between 0 and 20 m/s"));
+        }
+        options.sim.wind.gust_std_mps = nalgebra::Vector3::repeat(std);
+    }
     let outcome = fly_file(&args.mission, &options).map_err(|e| e.to_string())?;
     if args.json {
         let json = serde_json::to_string(&outcome.report).map_err(|e| format!("report: {e}"))?;
@@ -95,4 +126,21 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         println!("{}", outcome.report);
     }
     Ok(())
+}
+
+/// Parses `E,N,U` into a vector of finite numbers.
+fn parse_vec3(text: &str) -> Result<nalgebra::Vector3<f64>, String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!("expected three comma-separated numbers, got {}", parts.len()));
+    }
+    let mut v = nalgebra::Vector3::zeros();
+    for (i, p) in parts.iter().enumerate() {
+        let x: f64 = p.parse().map_err(|_| format!("'{p}' is not a number"))?;
+        if !x.is_finite() || x.abs() > 50.0 {
+            return Err(format!("'{p}' must be finite and within ±50 m/s"));
+        }
+        v[i] = x;
+    }
+    Ok(v)
 }

@@ -73,7 +73,11 @@ impl fmt::Display for FlightReport {
             "NOT completed".to_string()
         };
         writeln!(f, "mission   {}  ({verdict})", self.mission)?;
-        writeln!(f, "stack     outer={} inner={} estimator={} seed={}", self.outer, self.inner, self.estimator, self.seed)?;
+        writeln!(
+            f,
+            "stack     outer={} inner={} estimator={} seed={}",
+            self.outer, self.inner, self.estimator, self.seed
+        )?;
         writeln!(
             f,
             "mission   {:.2} s, {:.1} m path, max speed {:.2} m/s (planned {:.2})",

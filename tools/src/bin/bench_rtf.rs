@@ -26,7 +26,8 @@ struct Args {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let mission = args.mission.unwrap_or_else(|| workspace_root().join("missions/data/indoor_circle_slow.toml"));
+    let mission =
+        args.mission.unwrap_or_else(|| workspace_root().join("missions/data/indoor_circle_slow.toml"));
     if cfg!(debug_assertions) {
         eprintln!("warning: a debug build measures the compiler, not the stack; use --release");
     }
@@ -60,11 +61,11 @@ fn main() -> ExitCode {
             baseline = Some(med);
         }
     }
-    if let (Some(min), Some(b)) = (args.min_rtf, baseline) {
-        if b < min {
-            eprintln!("median real-time factor {b:.0}x is below the required {min:.0}x");
-            return ExitCode::from(1);
-        }
+    if let (Some(min), Some(b)) = (args.min_rtf, baseline)
+        && b < min
+    {
+        eprintln!("median real-time factor {b:.0}x is below the required {min:.0}x");
+        return ExitCode::from(1);
     }
     ExitCode::SUCCESS
 }

@@ -77,7 +77,10 @@ fn run(args: Args) -> Result<bool, String> {
     options.selection.outer = selection::outer(&args.outer).map_err(|e| e.to_string())?;
     options.selection.inner = selection::inner(&args.inner).map_err(|e| e.to_string())?;
     options.selection.estimator = selection::estimator(&args.estimator).map_err(|e| e.to_string())?;
-    let paper = paper::load(&root.join("missions/reference/paper/metrics.json")).unwrap_or_default();
+    let paper = paper::load(&root.join("missions/reference/paper/metrics.json")).unwrap_or_else(|e| {
+        eprintln!("warning: paper metrics unavailable, their columns stay empty: {e}");
+        Default::default()
+    });
 
     let mut reports: Vec<FlightReport> = Vec::new();
     for m in &missions {
@@ -97,7 +100,8 @@ fn run(args: Args) -> Result<bool, String> {
             failures.push(format!("{}: crashed={} completed={}", r.mission, r.crashed, r.completed));
         }
         if speed == "slow" && r.rms_error_m > args.slow_rms_max_m {
-            failures.push(format!("{}: RMS {:.3} m > {:.3} m", r.mission, r.rms_error_m, args.slow_rms_max_m));
+            failures
+                .push(format!("{}: RMS {:.3} m > {:.3} m", r.mission, r.rms_error_m, args.slow_rms_max_m));
         }
     }
     if args.check && !failures.is_empty() {
@@ -111,7 +115,9 @@ fn run(args: Args) -> Result<bool, String> {
             "stack: outer={} inner={} estimator={} seed={}\n",
             args.outer, args.inner, args.estimator, args.seed
         );
-        println!("| mission | done | RMS [cm] | p95 [cm] | max [cm] | v_max [m/s] | paper RMS | paper p95 | paper max | paper v_max |");
+        println!(
+            "| mission | done | RMS [cm] | p95 [cm] | max [cm] | v_max [m/s] | paper RMS | paper p95 | paper max | paper v_max |"
+        );
         println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
         for r in &reports {
             let (shape, speed) = shape_speed(&r.mission);
@@ -119,7 +125,13 @@ fn run(args: Args) -> Result<bool, String> {
             let p = paper.get(&key);
             let cm = |x: Option<f64>| x.map_or("–".to_string(), |v| format!("{:.1}", v * 100.0));
             let mps = |x: Option<f64>| x.map_or("–".to_string(), |v| format!("{v:.1}"));
-            let done = if r.crashed { "crash" } else if r.completed { "yes" } else { "no" };
+            let done = if r.crashed {
+                "crash"
+            } else if r.completed {
+                "yes"
+            } else {
+                "no"
+            };
             println!(
                 "| {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} | {} | {} |",
                 r.mission,

@@ -31,7 +31,9 @@ impl core::fmt::Display for AllocationError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             AllocationError::NotAQuadrotor => write!(f, "the X allocation needs exactly 4 rotors"),
-            AllocationError::SingularGeometry => write!(f, "rotor geometry gives a singular effectiveness matrix"),
+            AllocationError::SingularGeometry => {
+                write!(f, "rotor geometry gives a singular effectiveness matrix")
+            }
         }
     }
 }

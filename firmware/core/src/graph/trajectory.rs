@@ -17,5 +17,10 @@ pub trait Sampler {
     /// Restarts the trajectory clock at `start`.
     fn restart(&mut self, start: TimeUs);
     /// The reference for `now`, given the current estimate (a spatial sampler projects it onto the path).
-    fn sample<T: Trajectory + ?Sized>(&mut self, trajectory: &T, now: TimeUs, state: &VehicleState) -> Reference;
+    fn sample<T: Trajectory + ?Sized>(
+        &mut self,
+        trajectory: &T,
+        now: TimeUs,
+        state: &VehicleState,
+    ) -> Reference;
 }

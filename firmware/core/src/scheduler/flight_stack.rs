@@ -104,7 +104,11 @@ pub struct FlightStack {
 
 impl FlightStack {
     /// Builds the stack with the selected implementations.
-    pub fn new(vehicle: VehicleParams, config: StackConfig, selection: Selection) -> Result<Self, StackError> {
+    pub fn new(
+        vehicle: VehicleParams,
+        config: StackConfig,
+        selection: Selection,
+    ) -> Result<Self, StackError> {
         let outer = OuterVariant::new(selection.outer, &vehicle)
             .ok_or(StackError::NotCompiled(selection.outer.name()))?;
         let inner = InnerVariant::new(selection.inner, &vehicle)
@@ -242,7 +246,8 @@ impl FlightStack {
             Err(fault) => {
                 self.counters.outer_faults[fault_index(fault)] += 1;
                 self.counters.outer_fallbacks += 1;
-                let fb = self.fallback.as_mut().and_then(|f| f.as_dyn_mut().update(state, &self.reference).ok());
+                let fb =
+                    self.fallback.as_mut().and_then(|f| f.as_dyn_mut().update(state, &self.reference).ok());
                 self.thrust_rates = fb.unwrap_or(ThrustRates {
                     time: now,
                     collective_thrust_n: self.vehicle.weight_n(),
@@ -260,7 +265,8 @@ impl FlightStack {
         let dt = self.last_inner.map_or(self.inner_period.as_secs_f32(), |t| now.secs_since(t));
         self.last_inner = Some(now);
         self.counters.inner_ticks += 1;
-        let inputs = InnerInputs { imu: self.imu, rotor_feedback: self.rotor_feedback, last_commands: self.commands };
+        let inputs =
+            InnerInputs { imu: self.imu, rotor_feedback: self.rotor_feedback, last_commands: self.commands };
         self.wrench = match self.inner.as_dyn_mut().update(&self.thrust_rates, state, &inputs, dt) {
             Ok(w) => w,
             Err(fault) => {

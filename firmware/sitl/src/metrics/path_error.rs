@@ -101,10 +101,12 @@ mod tests {
 
     #[test]
     fn pruned_search_equals_brute_force() {
-        let pts: Vec<_> = (0..1000).map(|i| Vector3::new((i as f64 * 0.01).sin() * 3.0, i as f64 * 0.005, 0.0)).collect();
+        let pts: Vec<_> =
+            (0..1000).map(|i| Vector3::new((i as f64 * 0.01).sin() * 3.0, i as f64 * 0.005, 0.0)).collect();
         let path = PlannedPath::new(pts.clone());
         for q in [Vector3::new(0.5, 1.0, 0.3), Vector3::new(-4.0, 2.0, -1.0), Vector3::new(3.0, 4.9, 0.0)] {
-            let brute = pts.windows(2).map(|w| segment_distance_sq(&q, &w[0], &w[1])).fold(f64::INFINITY, f64::min);
+            let brute =
+                pts.windows(2).map(|w| segment_distance_sq(&q, &w[0], &w[1])).fold(f64::INFINITY, f64::min);
             assert!((path.distance_m(&q) - brute.sqrt()).abs() < 1e-12);
         }
     }

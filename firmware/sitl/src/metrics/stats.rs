@@ -21,7 +21,8 @@ impl ErrorStats {
         if errors.is_empty() {
             return Self::default();
         }
-        let mut sorted: Vec<f64> = errors.iter().map(|e| if e.is_finite() { *e } else { f64::INFINITY }).collect();
+        let mut sorted: Vec<f64> =
+            errors.iter().map(|e| if e.is_finite() { *e } else { f64::INFINITY }).collect();
         sorted.sort_by(|a, b| a.total_cmp(b));
         let n = sorted.len();
         let rms = (sorted.iter().map(|e| e * e).sum::<f64>() / n as f64).sqrt();

@@ -6,13 +6,14 @@
 //! 1. desired thrust acceleration
 //!    `f_des = a_ref − K_p e_p − K_v e_v − K_i ∫e_p + g e_z − a_drag(v_ref)`,
 //!    where `a_drag` is the vehicle's modelled rotor and body drag (so the feed-forward cancels it);
-//!    `f_des` is limited to [`GeometricGains::max_tilt_rad`] and to the vehicle's thrust range;
+//!    the tilt of `f_des` is limited to [`GeometricGains::max_tilt_rad`] (π by default: Split-S
+//!    manoeuvres fly inverted);
 //! 2. collective thrust `T = m f_des · z_b` (projected on the current body z axis);
 //! 3. desired attitude `R_des` from `z_des = f_des/‖f_des‖` and the reference yaw (tilt_yaw map);
 //! 4. body rates `ω = ω_ff + 2 K_R ⊙ sign(q_e,w) q_e,xyz` with the attitude error
 //!    `q_e = q⁻¹ ⊗ q_des` (body frame), and `ω_ff` the flatness rates rotated into the current body.
 
-use crate::control::flatness::{attitude_from_thrust_axis, flat_to_attitude};
+use crate::control::flatness::{MIN_THRUST_ACCEL_MPS2, attitude_from_thrust_axis, flat_to_attitude};
 use crate::frames::{Body, Vec3, World};
 use crate::graph::{ControlFault, OuterController};
 use crate::types::{Reference, ThrustRates, VehicleState};
@@ -32,7 +33,7 @@ pub struct GeometricGains {
     pub integral_limit_mps2: f32,
     /// Attitude gain per body axis [1/s].
     pub k_att_per_s: Vector3<f32>,
-    /// Largest commanded tilt [rad].
+    /// Largest commanded tilt [rad]; π allows inverted flight.
     pub max_tilt_rad: f32,
     /// Scale of the rotor/body drag feed-forward (1 = the vehicle model, 0 = off).
     pub drag_compensation: f32,
@@ -46,7 +47,7 @@ impl Default for GeometricGains {
             ki_per_s3: Vector3::new(4.0, 4.0, 6.0),
             integral_limit_mps2: 3.0,
             k_att_per_s: Vector3::new(14.0, 14.0, 5.0),
-            max_tilt_rad: 1.4,
+            max_tilt_rad: core::f32::consts::PI,
             drag_compensation: 1.0,
         }
     }
@@ -94,17 +95,24 @@ impl GeometricController {
         state.attitude.to_world(&f_b) * (1.0 / veh.mass_kg)
     }
 
-    /// Limits `f` so its tilt stays below `max_tilt` and its vertical part stays positive.
+    /// Limits the tilt of `f` (its angle from world up) to `max_tilt`, keeping its azimuth and
+    /// norm, and its norm to at least [`MIN_THRUST_ACCEL_MPS2`]. `max_tilt ≥ π` allows any
+    /// direction, inverted flight included.
     fn limit_tilt(f: Vec3<World>, max_tilt: f32) -> Vec3<World> {
-        let fz = f.z().max(0.5);
-        let horizontal = libm::sqrtf(f.x() * f.x() + f.y() * f.y());
-        let max_h = fz * libm::tanf(max_tilt.clamp(0.05, 1.5));
-        if horizontal > max_h && horizontal > 0.0 {
-            let s = max_h / horizontal;
-            Vec3::new(f.x() * s, f.y() * s, fz)
-        } else {
-            Vec3::new(f.x(), f.y(), fz)
+        let norm = f.norm();
+        let Some(dir) = f.try_normalize(1e-6) else {
+            return Vec3::new(0.0, 0.0, MIN_THRUST_ACCEL_MPS2);
+        };
+        let norm = norm.max(MIN_THRUST_ACCEL_MPS2);
+        let tilt = libm::acosf(dir.z().clamp(-1.0, 1.0));
+        if tilt <= max_tilt {
+            return dir * norm;
         }
+        let horizontal = libm::sqrtf(dir.x() * dir.x() + dir.y() * dir.y());
+        let (hx, hy) =
+            if horizontal > 1e-6 { (dir.x() / horizontal, dir.y() / horizontal) } else { (1.0, 0.0) };
+        let (s, c) = (libm::sinf(max_tilt), libm::cosf(max_tilt));
+        Vec3::new(hx * s, hy * s, c) * norm
     }
 }
 

@@ -1,0 +1,127 @@
+//! End to end: the real `cyb-sitl` binary, its JSON, and its errors on bad input.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn sitl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cyb-sitl")).args(args).output().expect("cyb-sitl runs")
+}
+
+fn scratch(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cyb-sitl-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Asserts a bad-input run: non-zero exit, nothing on stdout, one line on stderr containing every
+/// `needle`, and no panic.
+fn assert_clean_error(out: &Output, needles: &[&str]) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "should fail; stderr: {stderr}");
+    assert!(out.stdout.is_empty(), "stdout should be empty: {}", String::from_utf8_lossy(&out.stdout));
+    assert!(!stderr.contains("panicked"), "panicked: {stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line expected: {stderr}");
+    for n in needles {
+        assert!(stderr.contains(n), "stderr lacks {n:?}: {stderr}");
+    }
+}
+
+#[test]
+fn slow_circle_flies_and_reports_one_json_object() {
+    let mission = root().join("missions/data/indoor_circle_slow.toml");
+    let out = sitl(&["fly", "--mission", mission.to_str().unwrap(), "--seed", "7", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text.trim_end().lines().count(), 1, "exactly one JSON line: {text}");
+    let v: Value = serde_json::from_str(&text).unwrap();
+    for key in [
+        "mission",
+        "outer",
+        "inner",
+        "estimator",
+        "seed",
+        "completed",
+        "crashed",
+        "duration_s",
+        "max_speed_mps",
+        "rms_error_m",
+        "p95_error_m",
+        "max_error_m",
+        "rms_error_true_m",
+        "realtime_factor",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}: {v}");
+    }
+    assert_eq!(v["mission"], "indoor_circle_slow");
+    assert_eq!(v["outer"], "geometric");
+    assert_eq!(v["inner"], "pid");
+    assert_eq!(v["estimator"], "truth");
+    assert_eq!(v["seed"], 7);
+    assert_eq!(v["completed"], true);
+    assert_eq!(v["crashed"], false);
+    // The upstream schedule's last timestamp.
+    assert!((v["duration_s"].as_f64().unwrap() - 11.401).abs() < 0.01, "{}", v["duration_s"]);
+    let vmax = v["max_speed_mps"].as_f64().unwrap();
+    assert!((5.0..6.5).contains(&vmax), "max speed {vmax}");
+    let (rms, p95, max) = (
+        v["rms_error_m"].as_f64().unwrap(),
+        v["p95_error_m"].as_f64().unwrap(),
+        v["max_error_m"].as_f64().unwrap(),
+    );
+    assert!(rms > 0.0 && rms <= p95 && p95 <= max, "{rms} {p95} {max}");
+    assert!(rms < 0.10, "slow-mission RMS {rms} m");
+    assert!(v["realtime_factor"].as_f64().unwrap() > 1.0);
+}
+
+#[test]
+fn upstream_yaml_flies_unchanged_with_a_readable_summary() {
+    let mission = root().join("missions/reference/indoor_slalom_slow.yaml");
+    let out = sitl(&["fly", "--mission", mission.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("indoor_slalom_slow") && text.contains("(completed)"), "{text}");
+    assert!(text.contains("rms") && text.contains("real time"), "{text}");
+}
+
+#[test]
+fn missing_file_names_the_file() {
+    let out = sitl(&["fly", "--mission", "no/such/mission.toml"]);
+    assert_clean_error(&out, &["no/such/mission.toml"]);
+}
+
+#[test]
+fn malformed_mission_names_the_file_and_field() {
+    let p = scratch(
+        "malformed.yaml",
+        "env: indoor\nvariant: line\nspeed: slow\nstart: [0, 0, 1]\nwaypoints: [[1, 0, 1], [2, 0]]\ntimestamps: [1, 2]\n",
+    );
+    let out = sitl(&["fly", "--mission", p.to_str().unwrap()]);
+    assert_clean_error(&out, &["malformed.yaml", "waypoints"]);
+}
+
+#[test]
+fn non_increasing_timestamps_are_refused_with_the_field() {
+    let p = scratch(
+        "backwards.yaml",
+        "env: indoor\nvariant: line\nspeed: slow\nstart: [0, 0, 1]\nwaypoints: [[1, 0, 1], [2, 0, 1], [3, 0, 1]]\ntimestamps: [1.0, 2.0, 1.5]\n",
+    );
+    let out = sitl(&["fly", "--mission", p.to_str().unwrap()]);
+    assert_clean_error(&out, &["backwards.yaml", "timestamps"]);
+}
+
+#[test]
+fn unknown_and_missing_controllers_say_what_exists() {
+    let mission = root().join("missions/data/indoor_circle_slow.toml");
+    let m = mission.to_str().unwrap();
+    assert_clean_error(&sitl(&["fly", "--mission", m, "--outer", "lqr"]), &["--outer", "lqr", "geometric"]);
+    assert_clean_error(&sitl(&["fly", "--mission", m, "--outer", "mpctc"]), &["mpctc", "not compiled"]);
+    assert_clean_error(&sitl(&["fly", "--mission", m, "--inner", "foo"]), &["--inner", "pid"]);
+    assert_clean_error(&sitl(&["fly", "--mission", m, "--estimator", "ekf"]), &["--estimator", "truth"]);
+}
