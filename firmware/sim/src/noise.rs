@@ -25,6 +25,8 @@ pub enum NoiseSource {
     MoCap,
     /// GNSS position and velocity noise.
     Gnss,
+    /// Noise the SITL adds to the true state for the diagnostic `truth` estimator.
+    TruthEstimate,
 }
 
 impl NoiseSource {
@@ -37,6 +39,7 @@ impl NoiseSource {
             NoiseSource::Erpm => 5,
             NoiseSource::MoCap => 6,
             NoiseSource::Gnss => 7,
+            NoiseSource::TruthEstimate => 8,
         }
     }
 }

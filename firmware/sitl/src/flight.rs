@@ -2,6 +2,7 @@
 
 use crate::metrics::{ErrorStats, PlannedPath};
 use crate::report::FlightReport;
+use crate::truth_noise::{TruthNoise, TruthPerturber};
 use cyb_core::graph::Trajectory;
 use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
 use cyb_core::supervisor::FlightMode;
@@ -30,6 +31,8 @@ pub struct FlightOptions {
     pub arm_delay_s: f64,
     /// Extra time allowed after the plan ends before the flight counts as not completed [s].
     pub overtime_s: f64,
+    /// Noise on the state the `truth` estimator receives (off by default).
+    pub truth_noise: TruthNoise,
     /// Record the true and estimated state every physics step (for replay tests and logs).
     pub record_trace: bool,
 }
@@ -48,6 +51,7 @@ impl Default for FlightOptions {
             plan: FlightPlanOptions::default(),
             arm_delay_s: 0.2,
             overtime_s: 5.0,
+            truth_noise: TruthNoise::default(),
             record_trace: false,
         }
     }
@@ -123,6 +127,7 @@ pub fn fly(
     let _ = stack.load_trajectory(&plan.trajectory);
 
     let uses_truth = options.selection.estimator == EstimatorKind::Truth;
+    let mut perturber = TruthPerturber::new(options.truth_noise, options.seed);
     let arm_at = TimeUs::from_secs_f64(options.arm_delay_s);
     let deadline =
         TimeUs::from_secs_f64(options.arm_delay_s + plan.trajectory.duration_s() as f64 + options.overtime_s);
@@ -151,7 +156,7 @@ pub fn fly(
             }
         }
         if uses_truth {
-            stack.on_ground_truth(&sim.truth());
+            stack.on_ground_truth(&perturber.perturb(&sim.truth()));
         }
         if armed_at.is_none() && now >= arm_at {
             match stack.arm(now) {

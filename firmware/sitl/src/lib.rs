@@ -8,6 +8,7 @@ pub mod flight;
 pub mod metrics;
 pub mod report;
 pub mod selection;
+pub mod truth_noise;
 
 pub use flight::{FlightError, FlightOptions, FlightOutcome, TraceSample, fly, fly_file};
 pub use report::FlightReport;

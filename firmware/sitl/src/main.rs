@@ -51,6 +51,9 @@ struct FlyArgs {
     /// 1-σ of the wind gusts on every axis [m/s] (default: none).
     #[arg(long)]
     gust_std_mps: Option<f64>,
+    /// 1-σ position noise on the `truth` estimator's state [m] (velocity gets 10× per second).
+    #[arg(long)]
+    truth_noise_m: Option<f64>,
     /// Print exactly one JSON object instead of a summary.
     #[arg(long)]
     json: bool,
@@ -117,6 +120,13 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
             return Err(format!("--gust-std-mps {std}: must be between 0 and 20 m/s"));
         }
         options.sim.wind.gust_std_mps = nalgebra::Vector3::repeat(std);
+    }
+    if let Some(std) = args.truth_noise_m {
+        if !(std.is_finite() && (0.0..=1.0).contains(&std)) {
+            return Err(format!("--truth-noise-m {std}: must be between 0 and 1 m"));
+        }
+        options.truth_noise.position_std_m = std;
+        options.truth_noise.velocity_std_mps = 10.0 * std;
     }
     let outcome = fly_file(&args.mission, &options).map_err(|e| e.to_string())?;
     if args.json {
