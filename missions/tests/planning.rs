@@ -103,7 +103,7 @@ fn flight_plans_start_and_end_on_the_ground_with_consistent_phases() {
             1e-4
         ));
         assert!(close(traj.duration_s() as f64, plan.landing_end_s, 1e-3), "{}", m.name);
-        assert!(plan.landing_start_s - plan.mission_start_s >= 2.0 - 1e-9, "takeoff is at least 2 s");
+        assert!(traj.segment(0).unwrap().duration_s >= 2.0 - 1e-6, "takeoff is at least 2 s");
 
         // Ground below the start at t = 0, ground below the end at the end.
         let first = traj.evaluate(0.0);

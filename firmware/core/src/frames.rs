@@ -19,7 +19,7 @@
 use core::fmt;
 use core::marker::PhantomData;
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// A coordinate frame marker.
 pub trait Frame: Copy + Clone + fmt::Debug + PartialEq + Default + 'static {
@@ -113,13 +113,11 @@ impl<F: Frame> Vec3<F> {
     pub fn component_mul(&self, o: &Vector3<f32>) -> Self {
         Self::from_raw(self.v.component_mul(o))
     }
-    /// Each component clamped to `[-limit_i, limit_i]`.
+    /// Each component limited to `[-|limit_i|, |limit_i|]`. Never panics: a NaN limit leaves the
+    /// component as it is.
     pub fn clamp_abs(&self, limit: &Vector3<f32>) -> Self {
-        Self::new(
-            self.v.x.clamp(-limit.x, limit.x),
-            self.v.y.clamp(-limit.y, limit.y),
-            self.v.z.clamp(-limit.z, limit.z),
-        )
+        let c = |x: f32, l: f32| x.max(-l.abs()).min(l.abs());
+        Self::new(c(self.v.x, limit.x), c(self.v.y, limit.y), c(self.v.z, limit.z))
     }
     /// The vector scaled to unit length, or `None` below `min_norm`.
     pub fn try_normalize(&self, min_norm: f32) -> Option<Self> {
@@ -187,9 +185,10 @@ impl Attitude {
     pub fn from_euler_rad(roll: f32, pitch: f32, yaw: f32) -> Self {
         Attitude(UnitQuaternion::from_euler_angles(roll, pitch, yaw))
     }
-    /// From a body→world rotation matrix whose columns are the body axes in world coordinates.
+    /// From a body→world rotation matrix whose columns are the body axes in world coordinates. The
+    /// columns must be orthonormal (this is a closed-form conversion, not a projection).
     pub fn from_body_axes(m: &Matrix3<f32>) -> Self {
-        Attitude(UnitQuaternion::from_matrix(m))
+        Attitude(UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*m)))
     }
     /// The rotation matrix `R` (body→world); its columns are the body axes in the world.
     pub fn matrix(&self) -> Matrix3<f32> {

@@ -1,7 +1,7 @@
 //! The vehicle description: mass, inertia, rotor geometry, motor model and limits.
 //!
 //! The default ([`VehicleParams::reference`]) is the paper's vehicle (data from the public cybflight
-//! configuration, Apache-2.0, see `docs/attribution.md`): 0.60 kg, thrust-to-weight 8.2, X layout.
+//! configuration, Apache-2.0, see `missions/reference/NOTICE.md`): 0.60 kg, thrust-to-weight 8.2, X layout.
 //!
 //! ## Motor and rotor model (shared by the simulator and the allocation)
 //!
@@ -129,7 +129,88 @@ pub struct VehicleParams {
     pub max_body_rate_radps: Vector3<f32>,
 }
 
+/// A vehicle-description field out of its allowed range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VehicleError {
+    /// The field, e.g. `motor.omega_max_radps`.
+    pub field: &'static str,
+    /// The value found.
+    pub value: f32,
+    /// What is allowed.
+    pub allowed: &'static str,
+}
+
+impl core::fmt::Display for VehicleError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "vehicle field '{}' = {}: {}", self.field, self.value, self.allowed)
+    }
+}
+
 impl VehicleParams {
+    /// Checks every field against its physical range, so that code built on a validated vehicle
+    /// (allocation, controllers, simulator) can divide and clamp without guarding each use.
+    pub fn validate(&self) -> Result<(), VehicleError> {
+        let err = |field, value: f32, allowed| Err(VehicleError { field, value, allowed });
+        let positive = "must be finite and > 0";
+        let non_negative = "must be finite and ≥ 0";
+        let pos = |x: f32| x.is_finite() && x > 0.0;
+        let non_neg = |x: f32| x.is_finite() && x >= 0.0;
+        if !pos(self.mass_kg) {
+            return err("mass_kg", self.mass_kg, positive);
+        }
+        for (i, field) in ["inertia_kgm2.x", "inertia_kgm2.y", "inertia_kgm2.z"].into_iter().enumerate() {
+            if !pos(self.inertia_kgm2[i]) {
+                return err(field, self.inertia_kgm2[i], positive);
+            }
+        }
+        if self.rotor_count == 0 || self.rotor_count > MAX_ROTORS {
+            return err("rotor_count", self.rotor_count as f32, "must be between 1 and MAX_ROTORS (8)");
+        }
+        if !self.active_rotors().iter().all(|r| r.position_m.is_finite()) {
+            return err("rotors[].position_m", f32::NAN, "must be finite");
+        }
+        let m = &self.motor;
+        if !pos(m.thrust_coeff_n_s2) {
+            return err("motor.thrust_coeff_n_s2", m.thrust_coeff_n_s2, positive);
+        }
+        if !non_neg(m.torque_per_thrust_m) {
+            return err("motor.torque_per_thrust_m", m.torque_per_thrust_m, non_negative);
+        }
+        if !pos(m.time_constant_s) {
+            return err("motor.time_constant_s", m.time_constant_s, positive);
+        }
+        if !non_neg(m.omega_idle_radps) {
+            return err("motor.omega_idle_radps", m.omega_idle_radps, non_negative);
+        }
+        if !(m.omega_max_radps.is_finite() && m.omega_max_radps > m.omega_idle_radps) {
+            return err("motor.omega_max_radps", m.omega_max_radps, "must be finite and > omega_idle_radps");
+        }
+        if !(m.linearity.is_finite() && (0.0..=1.0).contains(&m.linearity)) {
+            return err("motor.linearity", m.linearity, "must be within [0, 1]");
+        }
+        for (i, field) in ["rotor_drag_coeff[0]", "rotor_drag_coeff[1]"].into_iter().enumerate() {
+            if !non_neg(self.rotor_drag_coeff[i]) {
+                return err(field, self.rotor_drag_coeff[i], non_negative);
+            }
+        }
+        for (i, field) in
+            ["body_drag_coeff.x", "body_drag_coeff.y", "body_drag_coeff.z"].into_iter().enumerate()
+        {
+            if !non_neg(self.body_drag_coeff[i]) {
+                return err(field, self.body_drag_coeff[i], non_negative);
+            }
+        }
+        for (i, field) in ["max_body_rate_radps.x", "max_body_rate_radps.y", "max_body_rate_radps.z"]
+            .into_iter()
+            .enumerate()
+        {
+            if !pos(self.max_body_rate_radps[i]) {
+                return err(field, self.max_body_rate_radps[i], positive);
+            }
+        }
+        Ok(())
+    }
+
     /// The paper's reference vehicle.
     ///
     /// Rotors at (±0.069, ±0.089) m, X layout, Betaflight order: 0 rear-right (CW), 1 front-right
@@ -202,6 +283,20 @@ mod tests {
         let v = VehicleParams::reference();
         assert_relative_eq!(v.thrust_to_weight(), 8.2, epsilon = 0.05);
         assert_relative_eq!(v.motor.max_thrust_n(), 12.0, epsilon = 0.05);
+    }
+
+    #[test]
+    fn validation_names_the_bad_field() {
+        assert_eq!(VehicleParams::reference().validate(), Ok(()));
+        let mut v = VehicleParams::reference();
+        v.motor.omega_idle_radps = 4000.0;
+        assert_eq!(v.validate().unwrap_err().field, "motor.omega_max_radps");
+        let mut v = VehicleParams::reference();
+        v.inertia_kgm2.y = f32::NAN;
+        assert_eq!(v.validate().unwrap_err().field, "inertia_kgm2.y");
+        let mut v = VehicleParams::reference();
+        v.rotor_count = 0;
+        assert_eq!(v.validate().unwrap_err().field, "rotor_count");
     }
 
     #[test]

@@ -4,8 +4,8 @@ use crate::ground::GroundConfig;
 use crate::sensors::SensorsConfig;
 use crate::wind::WindConfig;
 use core::fmt;
-use cyb_core::types::MAX_ROTORS;
-use cyb_core::vehicle::VehicleParams;
+
+use cyb_core::vehicle::{VehicleError, VehicleParams};
 use nalgebra::Vector3;
 
 /// Where and how the vehicle starts.
@@ -76,12 +76,8 @@ impl Default for SimConfig {
 pub enum ConfigError {
     /// The physics rate is not finite and positive, or its period rounds below 1 µs.
     PhysicsRate(f64),
-    /// `rotor_count` exceeds the core's limit.
-    RotorCount(usize),
-    /// Mass or inertia not finite and positive.
-    MassOrInertia,
-    /// Motor time constant not finite and positive [s].
-    MotorTimeConstant(f64),
+    /// The vehicle description is out of range (the core's own validation).
+    Vehicle(VehicleError),
     /// An initial value is not finite.
     NonFiniteInitialState,
     /// The initial position is below the floor [m].
@@ -96,9 +92,7 @@ impl fmt::Display for ConfigError {
             ConfigError::PhysicsRate(r) => {
                 write!(f, "physics rate {r} Hz: need a finite rate in (0, 1e6] Hz")
             }
-            ConfigError::RotorCount(n) => write!(f, "rotor count {n}: at most {MAX_ROTORS}"),
-            ConfigError::MassOrInertia => write!(f, "mass and inertia must be finite and positive"),
-            ConfigError::MotorTimeConstant(t) => write!(f, "motor time constant {t} s: must be positive"),
+            ConfigError::Vehicle(e) => write!(f, "{e}"),
             ConfigError::NonFiniteInitialState => write!(f, "initial state has a non-finite value"),
             ConfigError::BelowFloor(z) => write!(f, "initial z = {z} m is below the floor (z = 0)"),
             ConfigError::SensorTiming(s) => {
@@ -123,17 +117,7 @@ impl SimConfig {
     /// Checks every field the simulator relies on.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.physics_period_us()?;
-        let v = &self.vehicle;
-        if v.rotor_count > MAX_ROTORS {
-            return Err(ConfigError::RotorCount(v.rotor_count));
-        }
-        let positive = |x: f32| x.is_finite() && x > 0.0;
-        if !positive(v.mass_kg) || !v.inertia_kgm2.iter().all(|j| positive(*j)) {
-            return Err(ConfigError::MassOrInertia);
-        }
-        if !positive(v.motor.time_constant_s) {
-            return Err(ConfigError::MotorTimeConstant(f64::from(v.motor.time_constant_s)));
-        }
+        self.vehicle.validate().map_err(ConfigError::Vehicle)?;
         let i = &self.initial;
         let finite = i
             .position_m

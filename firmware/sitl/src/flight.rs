@@ -8,8 +8,8 @@ use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
 use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
-use cyb_missions::{FlightPlan, FlightPlanOptions, Mission};
-use cyb_sim::{SensorEvent, SensorEvents, SimConfig, Simulator};
+use cyb_missions::{Environment, FlightPlan, FlightPlanOptions, Mission};
+use cyb_sim::{SensorEvent, SensorEvents, SensorsConfig, SimConfig, Simulator};
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -31,6 +31,8 @@ pub struct FlightOptions {
     pub arm_delay_s: f64,
     /// Extra time allowed after the plan ends before the flight counts as not completed [s].
     pub overtime_s: f64,
+    /// Fly missions whose `env` is outdoor with the outdoor sensor suite (GNSS instead of MoCap).
+    pub outdoor_sensors_for_outdoor_missions: bool,
     /// Noise on the state the `truth` estimator receives (off by default).
     pub truth_noise: TruthNoise,
     /// Record the true and estimated state every physics step (for replay tests and logs).
@@ -51,6 +53,7 @@ impl Default for FlightOptions {
             plan: FlightPlanOptions::default(),
             arm_delay_s: 0.2,
             overtime_s: 5.0,
+            outdoor_sensors_for_outdoor_missions: true,
             truth_noise: TruthNoise::default(),
             record_trace: false,
         }
@@ -115,9 +118,19 @@ pub fn fly(
     plan: &FlightPlan,
     options: &FlightOptions,
 ) -> Result<FlightOutcome, FlightError> {
+    if options.plan.ground_z_m != 0.0 {
+        return Err(FlightError::Sim(format!(
+            "plan option ground_z_m = {}: the simulator's floor is z = 0, so the plan must land there",
+            options.plan.ground_z_m
+        )));
+    }
     let start = &mission.start_m;
     let mut sim_config = options.sim;
     sim_config.seed = options.seed;
+    if mission.env == Environment::Outdoor && options.outdoor_sensors_for_outdoor_missions {
+        // Outdoors the position source is RTK GNSS instead of motion capture.
+        sim_config.sensors = SensorsConfig::outdoor();
+    }
     sim_config.initial.position_m = Vector3::new(start[0], start[1], 0.0);
     let mut sim = Simulator::new(sim_config).map_err(|e| FlightError::Sim(e.to_string()))?;
     let vehicle = sim.config().vehicle;
@@ -165,9 +178,11 @@ pub fn fly(
             }
         }
         let commands = stack.tick(now);
+        // Estimate and truth are both taken at `now`, before the physics step.
+        let est = stack.state();
+        let true_position_m = sim.truth_f64().position_m;
         sim.step(&commands);
 
-        let est = stack.state();
         if let Some(t_arm) = armed_at {
             let t_plan = now.secs_since(t_arm) as f64;
             if t_plan >= mission_window.0 && t_plan <= mission_window.1 {
@@ -176,19 +191,14 @@ pub fn fly(
                     estimated.push(Vector3::new(p.x as f64, p.y as f64, p.z as f64));
                     max_speed_mps = max_speed_mps.max(s.velocity_mps.norm() as f64);
                 }
-                truth_positions.push(sim.truth_f64().position_m);
+                truth_positions.push(true_position_m);
             }
         }
         if options.record_trace {
             let e = est.map_or(Vector3::repeat(f64::NAN), |s| s.position_m.raw().map(|c| c as f64));
             let mut throttle = [0.0; 4];
             throttle.copy_from_slice(&commands.throttle[..4]);
-            trace.push(TraceSample {
-                time: now,
-                true_position_m: sim.truth_f64().position_m,
-                estimated_position_m: e,
-                throttle,
-            });
+            trace.push(TraceSample { time: now, true_position_m, estimated_position_m: e, throttle });
         }
 
         let flight_over = armed_at.is_some() && stack.mode() == FlightMode::Disarmed;
@@ -206,9 +216,6 @@ pub fn fly(
     let stats = ErrorStats::of(&errors);
     let stats_true = ErrorStats::of(&errors_true);
     let crash = sim.crash();
-    let mission_flown = armed_at.is_some_and(|t| {
-        sim.time().secs_since(t) as f64 >= mission_window.1 || stack.completed_flights() > 0
-    });
     let sel = options.selection;
     let report = FlightReport {
         mission: mission.name.clone(),
@@ -216,7 +223,8 @@ pub fn fly(
         inner: sel.inner.name().to_string(),
         estimator: sel.estimator.name().to_string(),
         seed: options.seed,
-        completed: crash.is_none() && mission_flown && stack.completed_flights() > 0,
+        // Auto-disarm happens only after the plan (mission and landing) has ended on the ground.
+        completed: crash.is_none() && stack.completed_flights() > 0,
         crashed: crash.is_some(),
         crash_reason: crash.map(|c| c.to_string()),
         duration_s: mission_window.1 - mission_window.0,
@@ -231,7 +239,7 @@ pub fn fly(
         p95_error_true_m: stats_true.p95,
         max_error_true_m: stats_true.max,
         samples: stats.count,
-        realtime_factor: if wall_s > 0.0 { sim_s / wall_s } else { f64::INFINITY },
+        realtime_factor: sim_s / wall_s.max(1e-9),
         sim_time_s: sim_s,
         wall_time_s: wall_s,
         arm_refusals,

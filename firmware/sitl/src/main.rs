@@ -33,13 +33,13 @@ struct FlyArgs {
     /// Master seed of every noise source (same seed, same flight, bit for bit).
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Outer controller (default: the configuration's).
+    /// Outer controller (default: geometric).
     #[arg(long)]
     outer: Option<String>,
-    /// Inner controller (default: the configuration's).
+    /// Inner controller (default: pid).
     #[arg(long)]
     inner: Option<String>,
-    /// Estimator (default: the configuration's).
+    /// Estimator (default: truth).
     #[arg(long)]
     estimator: Option<String>,
     /// Physics rate [Hz] (at least 1000).
@@ -51,7 +51,7 @@ struct FlyArgs {
     /// 1-σ of the wind gusts on every axis [m/s] (default: none).
     #[arg(long)]
     gust_std_mps: Option<f64>,
-    /// 1-σ position noise on the `truth` estimator's state [m] (velocity gets 10× per second).
+    /// 1-σ position noise on the `truth` estimator's state [m]; the velocity σ is 10·σ_p m/s.
     #[arg(long)]
     truth_noise_m: Option<f64>,
     /// Print exactly one JSON object instead of a summary.

@@ -12,12 +12,27 @@ fn sitl(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cyb-sitl")).args(args).output().expect("cyb-sitl runs")
 }
 
-fn scratch(name: &str, text: &str) -> PathBuf {
+/// A mission file in a scratch folder, deleted when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn path(&self) -> &str {
+        self.0.to_str().unwrap()
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+fn scratch(name: &str, text: &str) -> Scratch {
     let dir = std::env::temp_dir().join(format!("cyb-sitl-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
-    p
+    Scratch(p)
 }
 
 /// Asserts a bad-input run: non-zero exit, nothing on stdout, one line on stderr containing every
@@ -102,8 +117,15 @@ fn malformed_mission_names_the_file_and_field() {
         "malformed.yaml",
         "env: indoor\nvariant: line\nspeed: slow\nstart: [0, 0, 1]\nwaypoints: [[1, 0, 1], [2, 0]]\ntimestamps: [1, 2]\n",
     );
-    let out = sitl(&["fly", "--mission", p.to_str().unwrap()]);
+    let out = sitl(&["fly", "--mission", p.path()]);
     assert_clean_error(&out, &["malformed.yaml", "waypoints"]);
+}
+
+#[test]
+fn malformed_toml_is_one_line_with_its_position() {
+    let p = scratch("broken.toml", "format_version = 1\nname = \"x\"\nenv = indoor\n");
+    let out = sitl(&["fly", "--mission", p.path()]);
+    assert_clean_error(&out, &["broken.toml", "line 3"]);
 }
 
 #[test]
@@ -112,7 +134,7 @@ fn non_increasing_timestamps_are_refused_with_the_field() {
         "backwards.yaml",
         "env: indoor\nvariant: line\nspeed: slow\nstart: [0, 0, 1]\nwaypoints: [[1, 0, 1], [2, 0, 1], [3, 0, 1]]\ntimestamps: [1.0, 2.0, 1.5]\n",
     );
-    let out = sitl(&["fly", "--mission", p.to_str().unwrap()]);
+    let out = sitl(&["fly", "--mission", p.path()]);
     assert_clean_error(&out, &["backwards.yaml", "timestamps"]);
 }
 

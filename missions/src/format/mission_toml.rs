@@ -52,7 +52,7 @@ struct WaypointEntry {
 /// Parses a mission in the Cybflight TOML format. `file` is the display name for errors.
 pub fn parse_toml_str(text: &str, file: &str) -> Result<Mission, MissionError> {
     let raw: MissionFile = toml::from_str(text)
-        .map_err(|e| MissionError::MalformedToml { file: file.to_string(), message: e.to_string() })?;
+        .map_err(|e| MissionError::MalformedToml { file: file.to_string(), message: one_line(text, &e) })?;
     if raw.format_version != TOML_FORMAT_VERSION {
         return Err(MissionError::InvalidValue {
             file: file.to_string(),
@@ -150,4 +150,18 @@ fn quoted(s: &str) -> String {
     }
     out.push('"');
     out
+}
+
+/// The TOML parser's message on one line, with the 1-based line and column it points at.
+fn one_line(text: &str, e: &toml::de::Error) -> String {
+    let msg = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: {msg}")
+        }
+        None => msg,
+    }
 }

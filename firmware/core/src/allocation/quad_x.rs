@@ -15,12 +15,14 @@
 
 use crate::graph::{Allocated, Allocation};
 use crate::types::{MAX_ROTORS, RotorCommands, Wrench};
-use crate::vehicle::{MotorModel, VehicleParams};
+use crate::vehicle::{MotorModel, VehicleError, VehicleParams};
 use nalgebra::{Matrix4, Vector3, Vector4};
 
 /// Why an allocation could not be built for a vehicle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AllocationError {
+    /// The vehicle description is out of range.
+    InvalidVehicle(VehicleError),
     /// The vehicle does not have exactly four rotors.
     NotAQuadrotor,
     /// The rotor geometry gives a singular effectiveness matrix.
@@ -30,6 +32,7 @@ pub enum AllocationError {
 impl core::fmt::Display for AllocationError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
+            AllocationError::InvalidVehicle(e) => write!(f, "{e}"),
             AllocationError::NotAQuadrotor => write!(f, "the X allocation needs exactly 4 rotors"),
             AllocationError::SingularGeometry => {
                 write!(f, "rotor geometry gives a singular effectiveness matrix")
@@ -51,6 +54,7 @@ pub struct QuadXAllocation {
 impl QuadXAllocation {
     /// Builds the allocation for `vehicle`.
     pub fn new(vehicle: &VehicleParams) -> Result<Self, AllocationError> {
+        vehicle.validate().map_err(AllocationError::InvalidVehicle)?;
         if vehicle.rotor_count != 4 {
             return Err(AllocationError::NotAQuadrotor);
         }

@@ -52,14 +52,20 @@ pub struct StackCounters {
     pub outer_faults: [u32; 4],
     /// Inner-loop faults, by kind (same order).
     pub inner_faults: [u32; 4],
-    /// Outer steps that the fallback controller served.
+    /// Outer steps served by a fallback: the geometric controller, or, when that fails too, the
+    /// levelling hover command.
     pub outer_fallbacks: u32,
-    /// Inner steps that fell back to a level, hover-thrust wrench.
+    /// Inner steps that fell back to a zero-torque, hover-thrust wrench.
     pub inner_fallbacks: u32,
     /// Allocations that hit a rotor limit.
     pub saturated_allocations: u32,
-    /// Ticks that found no usable estimate while armed.
+    /// Ticks that found no fresh estimate while armed (each stops the motors).
     pub missing_estimate: u32,
+}
+
+/// Adds one, saturating (counters never wrap or panic).
+pub(crate) fn bump(counter: &mut u32) {
+    *counter = counter.saturating_add(1);
 }
 
 /// Index of a fault kind in the fault arrays.

@@ -1,6 +1,6 @@
 //! [`FlightStack`]: the whole flight graph behind one set of callbacks and one `tick`.
 
-use super::counters::{StackCounters, fault_index};
+use super::counters::{StackCounters, bump, fault_index};
 use crate::allocation::{AllocationError, QuadXAllocation};
 use crate::frames::Vec3;
 use crate::graph::{Allocation, InnerInputs, Sampler, Trajectory};
@@ -12,9 +12,7 @@ use crate::types::{
     BaroSample, ImuSample, MagSample, Odometry, Reference, RotorCommands, RotorFeedback, ThrustRates,
     VehicleState, Wrench,
 };
-use crate::variants::{
-    EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind, OuterVariant, SelectError,
-};
+use crate::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind, OuterVariant};
 use crate::vehicle::VehicleParams;
 
 /// Loop rates and supervisor thresholds.
@@ -24,13 +22,20 @@ pub struct StackConfig {
     pub outer_rate_hz: f32,
     /// Inner-loop rate [Hz].
     pub inner_rate_hz: f32,
+    /// Oldest estimate the controllers may fly on [s]; past it the stack stops the motors.
+    pub estimate_timeout_s: f32,
     /// Supervisor thresholds.
     pub supervisor: SupervisorConfig,
 }
 
 impl Default for StackConfig {
     fn default() -> Self {
-        Self { outer_rate_hz: 250.0, inner_rate_hz: 1000.0, supervisor: SupervisorConfig::default() }
+        Self {
+            outer_rate_hz: 250.0,
+            inner_rate_hz: 1000.0,
+            estimate_timeout_s: 0.1,
+            supervisor: SupervisorConfig::default(),
+        }
     }
 }
 
@@ -46,7 +51,7 @@ pub struct Selection {
 }
 
 /// Why a stack could not be built.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StackError {
     /// A selected implementation is not compiled in.
     NotCompiled(&'static str),
@@ -60,12 +65,6 @@ impl core::fmt::Display for StackError {
             StackError::NotCompiled(n) => write!(f, "'{n}' is not compiled into this build"),
             StackError::Allocation(e) => write!(f, "allocation: {e}"),
         }
-    }
-}
-
-impl From<SelectError> for StackError {
-    fn from(_: SelectError) -> Self {
-        StackError::NotCompiled("?")
     }
 }
 
@@ -212,8 +211,17 @@ impl FlightStack {
             self.commands = RotorCommands::disarmed(now);
             return self.commands;
         }
-        let Some(state) = self.estimator.as_dyn().state() else {
-            self.counters.missing_estimate += 1;
+        // Flying blind is worse than stopping: without a fresh estimate the motors stop. (The failsafe
+        // issue replaces this with a controlled descent.)
+        let fresh = self
+            .estimator
+            .as_dyn()
+            .state()
+            .filter(|s| now.secs_since(s.time) <= self.config.estimate_timeout_s);
+        let Some(state) = fresh else {
+            bump(&mut self.counters.missing_estimate);
+            self.supervisor.disarm();
+            self.commands = RotorCommands::disarmed(now);
             return self.commands;
         };
         if now >= self.next_outer {
@@ -230,7 +238,7 @@ impl FlightStack {
     fn run_outer(&mut self, now: TimeUs, state: &VehicleState) {
         let Some(traj) = self.trajectory.as_ref() else { return };
         self.reference = self.sampler.sample(traj, now, state);
-        self.counters.outer_ticks += 1;
+        bump(&mut self.counters.outer_ticks);
 
         let done = self.reference.trajectory_time_s >= traj.duration_s();
         let end = traj.evaluate(traj.duration_s());
@@ -244,16 +252,11 @@ impl FlightStack {
         match self.outer.as_dyn_mut().update(state, &self.reference) {
             Ok(cmd) => self.thrust_rates = cmd,
             Err(fault) => {
-                self.counters.outer_faults[fault_index(fault)] += 1;
-                self.counters.outer_fallbacks += 1;
+                bump(&mut self.counters.outer_faults[fault_index(fault)]);
+                bump(&mut self.counters.outer_fallbacks);
                 let fb =
                     self.fallback.as_mut().and_then(|f| f.as_dyn_mut().update(state, &self.reference).ok());
-                self.thrust_rates = fb.unwrap_or(ThrustRates {
-                    time: now,
-                    collective_thrust_n: self.vehicle.weight_n(),
-                    body_rate_radps: Vec3::zeros(),
-                    body_accel_radps2: Vec3::zeros(),
-                });
+                self.thrust_rates = fb.unwrap_or_else(|| level_hover(&self.vehicle, state, now));
             }
         }
     }
@@ -264,20 +267,20 @@ impl FlightStack {
         }
         let dt = self.last_inner.map_or(self.inner_period.as_secs_f32(), |t| now.secs_since(t));
         self.last_inner = Some(now);
-        self.counters.inner_ticks += 1;
+        bump(&mut self.counters.inner_ticks);
         let inputs =
             InnerInputs { imu: self.imu, rotor_feedback: self.rotor_feedback, last_commands: self.commands };
         self.wrench = match self.inner.as_dyn_mut().update(&self.thrust_rates, state, &inputs, dt) {
             Ok(w) => w,
             Err(fault) => {
-                self.counters.inner_faults[fault_index(fault)] += 1;
-                self.counters.inner_fallbacks += 1;
+                bump(&mut self.counters.inner_faults[fault_index(fault)]);
+                bump(&mut self.counters.inner_fallbacks);
                 Wrench { time: now, collective_thrust_n: self.vehicle.weight_n(), torque_nm: Vec3::zeros() }
             }
         };
         let allocated = self.allocation.allocate(&self.wrench);
         if allocated.saturated {
-            self.counters.saturated_allocations += 1;
+            bump(&mut self.counters.saturated_allocations);
         }
         self.commands = allocated.commands;
         self.commands.time = now;
@@ -329,6 +332,26 @@ impl FlightStack {
     }
 }
 
+/// Gain of the levelling fallback [1/s].
+const LEVEL_GAIN_PER_S: f32 = 6.0;
+
+/// The last-resort outer command: level the vehicle (keeping its heading) at hover thrust. When the
+/// state itself is unusable it holds zero rates.
+fn level_hover(vehicle: &VehicleParams, state: &VehicleState, now: TimeUs) -> ThrustRates {
+    let yaw = state.attitude.yaw_rad();
+    let level = crate::frames::Attitude::from_euler_rad(0.0, 0.0, yaw);
+    let q_e = state.attitude.0.inverse() * level.0;
+    let sign = if q_e.w >= 0.0 { 1.0 } else { -1.0 };
+    let rate = Vec3::new(q_e.i, q_e.j, 0.0) * (2.0 * sign * LEVEL_GAIN_PER_S);
+    let rate = if rate.is_finite() { rate.clamp_abs(&vehicle.max_body_rate_radps) } else { Vec3::zeros() };
+    ThrustRates {
+        time: now,
+        collective_thrust_n: vehicle.weight_n(),
+        body_rate_radps: rate,
+        body_accel_radps2: Vec3::zeros(),
+    }
+}
+
 /// The next deadline after `deadline`; when the host fell behind by more than a period, the schedule
 /// restarts from `now` instead of running a burst of late steps.
 fn advance(deadline: TimeUs, period: DurationUs, now: TimeUs) -> TimeUs {
@@ -339,10 +362,118 @@ fn advance(deadline: TimeUs, period: DurationUs, now: TimeUs) -> TimeUs {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::frames::World;
+    use crate::trajectory::PolySegment;
+
+    fn stack() -> FlightStack {
+        let sel =
+            Selection { outer: OuterKind::Geometric, inner: InnerKind::Pid, estimator: EstimatorKind::Truth };
+        FlightStack::new(VehicleParams::reference(), StackConfig::default(), sel).unwrap()
+    }
+
+    fn hold(at: Vec3<World>, duration_s: f32) -> PiecewisePolynomial {
+        PiecewisePolynomial::from_segments(&[PolySegment::hold(at, 0.0, duration_s)]).unwrap()
+    }
+
+    fn at_rest(time: TimeUs, z_m: f32) -> VehicleState {
+        VehicleState { time, position_m: Vec3::new(0.0, 0.0, z_m), ..VehicleState::default() }
+    }
 
     #[test]
     fn late_host_does_not_burst() {
         assert_eq!(advance(TimeUs(0), DurationUs(1000), TimeUs(500)), TimeUs(1000));
         assert_eq!(advance(TimeUs(0), DurationUs(1000), TimeUs(5000)), TimeUs(6000));
+    }
+
+    #[test]
+    fn arming_needs_an_estimate_and_a_trajectory() {
+        let mut s = stack();
+        assert_eq!(s.arm(TimeUs(0)), Err(ArmRefusal::EstimatorNotReady));
+        s.on_ground_truth(&at_rest(TimeUs(0), 1.0));
+        assert_eq!(s.arm(TimeUs(0)), Err(ArmRefusal::NoTrajectory));
+        s.load_trajectory(&hold(Vec3::new(0.0, 0.0, 1.0), 5.0)).unwrap();
+        assert_eq!(s.arm(TimeUs(0)), Ok(()));
+        assert_eq!(s.load_trajectory(&hold(Vec3::zeros(), 1.0)), Err(LoadRefused::Flying));
+    }
+
+    #[test]
+    fn loops_run_at_their_rates_and_hover_commands_weight() {
+        let mut s = stack();
+        s.on_ground_truth(&at_rest(TimeUs(0), 1.0));
+        s.load_trajectory(&hold(Vec3::new(0.0, 0.0, 1.0), 5.0)).unwrap();
+        s.arm(TimeUs(0)).unwrap();
+        for k in 0..1000u64 {
+            let now = TimeUs(k * 1000);
+            s.on_ground_truth(&at_rest(now, 1.0));
+            let c = s.tick(now);
+            assert!(c.armed && c.throttle[..4].iter().all(|u| (0.0..=1.0).contains(u)));
+        }
+        assert_eq!(s.counters().outer_ticks, 250);
+        assert_eq!(s.counters().inner_ticks, 1000);
+        assert!((s.thrust_rates().collective_thrust_n - VehicleParams::reference().weight_n()).abs() < 1e-3);
+        assert_eq!(s.counters().outer_fallbacks, 0);
+    }
+
+    #[test]
+    fn a_non_finite_reference_falls_back_to_level_hover() {
+        let mut s = stack();
+        // A septic coefficient that overflows f32 a few seconds in.
+        let mut seg = PolySegment::hold(Vec3::new(0.0, 0.0, 1.0), 0.0, 10.0);
+        seg.coeffs[0][7] = 3.0e38;
+        s.on_ground_truth(&at_rest(TimeUs(0), 1.0));
+        s.load_trajectory(&PiecewisePolynomial::from_segments(&[seg]).unwrap()).unwrap();
+        s.arm(TimeUs(0)).unwrap();
+        let now = TimeUs(5_000_000);
+        s.on_ground_truth(&at_rest(now, 1.0));
+        let c = s.tick(now);
+        assert!(s.counters().outer_faults[0] >= 1, "{:?}", s.counters());
+        assert!(s.counters().outer_fallbacks >= 1);
+        assert!((s.thrust_rates().collective_thrust_n - VehicleParams::reference().weight_n()).abs() < 1e-3);
+        assert!(c.armed && c.throttle.iter().all(|u| u.is_finite()));
+    }
+
+    #[test]
+    fn level_hover_rolls_back_towards_level_and_keeps_heading() {
+        let v = VehicleParams::reference();
+        let mut st = at_rest(TimeUs(0), 1.0);
+        st.attitude = crate::frames::Attitude::from_euler_rad(0.3, -0.2, 1.0);
+        let c = level_hover(&v, &st, TimeUs(0));
+        assert!(c.body_rate_radps.x() < -0.5 && c.body_rate_radps.y() > 0.3, "{:?}", c.body_rate_radps);
+        assert_eq!(c.body_rate_radps.z(), 0.0);
+    }
+
+    #[test]
+    fn a_stale_estimate_stops_the_motors() {
+        let mut s = stack();
+        s.on_ground_truth(&at_rest(TimeUs(0), 1.0));
+        s.load_trajectory(&hold(Vec3::new(0.0, 0.0, 1.0), 5.0)).unwrap();
+        s.arm(TimeUs(0)).unwrap();
+        assert!(s.tick(TimeUs(50_000)).armed);
+        let c = s.tick(TimeUs(150_000));
+        assert!(!c.armed);
+        assert_eq!(s.mode(), FlightMode::Disarmed);
+        assert_eq!(s.counters().missing_estimate, 1);
+    }
+
+    #[test]
+    fn a_plan_that_ends_on_the_ground_auto_disarms() {
+        let mut s = stack();
+        s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
+        s.load_trajectory(&hold(Vec3::zeros(), 0.5)).unwrap();
+        s.arm(TimeUs(0)).unwrap();
+        let mut disarmed_at = None;
+        for k in 0..2000u64 {
+            let now = TimeUs(k * 1000);
+            s.on_ground_truth(&at_rest(now, 0.0));
+            s.tick(now);
+            if s.mode() == FlightMode::Disarmed {
+                disarmed_at = Some(now);
+                break;
+            }
+        }
+        // Trajectory ends at 0.5 s; the landed condition must then hold for 0.3 s.
+        let t = disarmed_at.expect("auto-disarm").as_secs_f64();
+        assert!((0.79..0.82).contains(&t), "disarmed at {t} s");
+        assert_eq!(s.completed_flights(), 1);
     }
 }

@@ -7,7 +7,7 @@
 //! ```
 //!
 //! Arming needs a healthy estimate and a loaded trajectory. "Landed" means the trajectory has ended
-//! on the ground (its final reference is below `landed_altitude_m` above the estimated ground), the
+//! on the ground (its final reference is within `landed_altitude_m` of the world floor, z = 0), the
 //! estimated speed is below `landed_speed_mps`, and the vehicle is within `landed_altitude_m` of the
 //! final reference.
 
@@ -129,7 +129,7 @@ impl Supervisor {
         let since = *self.landed_since.get_or_insert(now);
         if now.secs_since(since) >= self.config.landed_hold_s {
             self.disarm();
-            self.completed_flights += 1;
+            self.completed_flights = self.completed_flights.saturating_add(1);
             return true;
         }
         false

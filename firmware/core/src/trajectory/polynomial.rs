@@ -8,7 +8,8 @@
 //! p(τ) = Σ_{k=0}^{7} c_k τ^k,      p^(d)(τ) = Σ_{k=d}^{7} c_k · k!/(k−d)! · τ^(k−d)
 //! ```
 //!
-//! Local time keeps `f32` precise: `τ` stays within one segment however long the flight is.
+//! Local time keeps the polynomial well conditioned in `f32`: `τ` stays within one segment, so no
+//! power of a large time is ever formed (the global `t` itself is an `f32`, good to ~1 µs at 10 s).
 //!
 //! Evaluation at trajectory time `t`: `t` is clamped to `[0, T]` (`T = Σ h_i`; NaN is taken as 0), the
 //! segment is found by binary search on the start times (at a joint the later segment is used), and each

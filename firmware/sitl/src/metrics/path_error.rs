@@ -19,8 +19,11 @@ pub struct PlannedPath {
 }
 
 impl PlannedPath {
-    /// From path points in order (at least one).
-    pub fn new(points: Vec<Vector3<f64>>) -> Self {
+    /// From path points in order; an empty list becomes the single point at the origin.
+    pub fn new(mut points: Vec<Vector3<f64>>) -> Self {
+        if points.is_empty() {
+            points.push(Vector3::zeros());
+        }
         let mut boxes = Vec::new();
         let chords = points.len().saturating_sub(1).max(1);
         for start in (0..chords).step_by(CHUNK) {

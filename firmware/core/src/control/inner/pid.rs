@@ -2,9 +2,9 @@
 //!
 //! With the rate error `e = ω_des − ω` (body FLU) and the diagonal inertia `J`:
 //!
-//! `τ = J (K_p e + K_i ∫e + K_d ė_f + ω̇_ff) + ω × J ω`
+//! `τ = J (K_p e + K_i ∫e − K_d ω̇_f + ω̇_ff) + ω × J ω`
 //!
-//! where `ė_f` is the derivative of the low-passed measured rate (derivative on measurement, so a step
+//! where `ω̇_f` is the derivative of the low-passed measured rate (derivative on measurement, so a step
 //! in the command does not kick), `ω̇_ff` the outer loop's angular-acceleration feed-forward, and the
 //! integral is clamped to [`PidGains::integral_limit_radps2`] (as an angular acceleration).
 
@@ -90,8 +90,8 @@ impl InnerController for PidRateController {
         let dt = dt_s.clamp(0.0, 0.05);
 
         self.integral += e.component_mul(&g.ki_per_s2) * dt;
-        let lim = g.integral_limit_radps2;
-        self.integral = self.integral.map(|c| c.clamp(-lim, lim));
+        let lim = g.integral_limit_radps2.abs();
+        self.integral = self.integral.map(|c| c.max(-lim).min(lim));
 
         self.rate_filter.update(&w, dt);
         let filtered = self.rate_filter.output();
