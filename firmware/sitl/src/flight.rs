@@ -5,6 +5,7 @@ use crate::report::FlightReport;
 use crate::truth_noise::{TruthNoise, TruthPerturber};
 use cyb_core::graph::Trajectory;
 use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
+use cyb_core::sensors::GnssAdapter;
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
 use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
@@ -153,6 +154,9 @@ pub fn fly(
     let mut max_speed_mps: f64 = 0.0;
     let mut arm_refusals = 0u32;
     let mut trace = Vec::new();
+    // The sim's world is the ENU frame at its GNSS origin; anchoring the adapter there keeps them equal.
+    let mut gnss = GnssAdapter::new(Some(sim.config().sensors.gnss.origin));
+    let mut gnss_rejected = 0u32;
 
     let wall = Instant::now();
     loop {
@@ -166,6 +170,10 @@ pub fn fly(
                 SensorEvent::Mag(s) => stack.on_mag(s),
                 SensorEvent::RotorFeedback(s) => stack.on_rotor_feedback(s),
                 SensorEvent::Odometry(s) => stack.on_odometry(s),
+                SensorEvent::Gnss(fix) => match gnss.convert(fix) {
+                    Ok(odom) => stack.on_odometry(&odom),
+                    Err(_) => gnss_rejected = gnss_rejected.saturating_add(1),
+                },
             }
         }
         if uses_truth {
@@ -243,6 +251,7 @@ pub fn fly(
         sim_time_s: sim_s,
         wall_time_s: wall_s,
         arm_refusals,
+        gnss_rejected,
         outer_fallbacks: stack.counters().outer_fallbacks,
         inner_fallbacks: stack.counters().inner_fallbacks,
         saturated_allocations: stack.counters().saturated_allocations,

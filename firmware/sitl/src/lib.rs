@@ -6,6 +6,7 @@
 
 pub mod flight;
 pub mod metrics;
+pub mod odometry_faults;
 pub mod report;
 pub mod selection;
 pub mod truth_noise;

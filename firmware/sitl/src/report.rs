@@ -55,6 +55,8 @@ pub struct FlightReport {
     pub wall_time_s: f64,
     /// Arming attempts the supervisor refused (before the estimator was ready).
     pub arm_refusals: u32,
+    /// GNSS fixes the adapter refused (no fix, too poor, malformed or too far from the origin).
+    pub gnss_rejected: u32,
     /// Outer steps served by the fallback controller.
     pub outer_fallbacks: u32,
     /// Inner steps that fell back to a level hover wrench.

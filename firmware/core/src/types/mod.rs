@@ -4,12 +4,14 @@
 //! types and its units in its field names.
 
 mod command;
+mod gnss_fix;
 mod odometry;
 mod reference;
 mod sensors;
 mod state;
 
 pub use command::{MAX_ROTORS, RotorCommands, ThrustRates, Wrench};
+pub use gnss_fix::{GnssFix, GnssFixType};
 pub use odometry::{Odometry, OdometrySource};
 pub use reference::{FlatOutput, Reference};
 pub use sensors::{BaroSample, ImuSample, MagSample, RotorFeedback};

@@ -2,7 +2,7 @@
 //! buffer.
 
 use cyb_core::time::TimeUs;
-use cyb_core::types::{BaroSample, ImuSample, MagSample, Odometry, RotorFeedback};
+use cyb_core::types::{BaroSample, GnssFix, ImuSample, MagSample, Odometry, RotorFeedback};
 
 /// One delivered sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -15,8 +15,11 @@ pub enum SensorEvent {
     Mag(MagSample),
     /// ESC rotor-speed telemetry.
     RotorFeedback(RotorFeedback),
-    /// MoCap or GNSS fix (see [`Odometry::source`]).
+    /// MoCap pose, already in the world frame.
     Odometry(Odometry),
+    /// GNSS receiver fix (WGS-84, NED velocity); a
+    /// [`GnssAdapter`](cyb_core::sensors::GnssAdapter) turns it into world-frame odometry.
+    Gnss(GnssFix),
 }
 
 impl SensorEvent {
@@ -28,6 +31,7 @@ impl SensorEvent {
             SensorEvent::Mag(s) => s.time,
             SensorEvent::RotorFeedback(s) => s.time,
             SensorEvent::Odometry(s) => s.time,
+            SensorEvent::Gnss(s) => s.time,
         }
     }
 }

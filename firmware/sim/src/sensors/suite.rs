@@ -145,7 +145,7 @@ impl SensorSuite {
             out.push(SensorEvent::Odometry(s));
         }
         while let Some(s) = self.gnss.pop_ready(now) {
-            out.push(SensorEvent::Odometry(s));
+            out.push(SensorEvent::Gnss(s));
         }
     }
 

@@ -1,0 +1,6 @@
+//! Sensor adapters: turn what a sensor reports, in its own conventions, into the flight core's
+//! boundary types. Pure functions of their input and a little state; no IO.
+
+mod gnss_adapter;
+
+pub use gnss_adapter::{GnssAdapter, GnssAdapterConfig, GnssRejection};
