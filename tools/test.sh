@@ -31,8 +31,9 @@ step "tests"
 step "doc tests"
 cargo test --workspace --doc --quiet
 
-step "reference missions against the acceptance bar (release)"
+step "reference missions against the acceptance bar (release): ESKF, then truth"
 cargo run --quiet --release -p cyb-tools --bin cyb-sweep -- --check
+cargo run --quiet --release -p cyb-tools --bin cyb-sweep -- --check --estimator truth
 
 step "SITL real-time factor (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-bench-rtf -- --runs 3

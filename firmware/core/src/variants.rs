@@ -108,11 +108,18 @@ pub enum InnerVariant {
 }
 
 /// The estimators compiled in.
+///
+/// The variants differ a lot in size (the ESKF keeps ~45 kB of history); only one estimator exists
+/// per vehicle and the core has no heap, so the enum is as large as the largest on purpose.
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
 pub enum EstimatorVariant {
     /// See [`crate::estimation::TruthEstimator`].
     #[cfg(feature = "estimator-truth")]
     Truth(crate::estimation::TruthEstimator),
+    /// See [`crate::estimation::Eskf`].
+    #[cfg(feature = "estimator-eskf")]
+    Eskf(crate::estimation::Eskf),
 }
 
 impl OuterVariant {
@@ -179,6 +186,11 @@ impl EstimatorVariant {
         match kind {
             #[cfg(feature = "estimator-truth")]
             EstimatorKind::Truth => Some(EstimatorVariant::Truth(crate::estimation::TruthEstimator::new())),
+            #[cfg(feature = "estimator-eskf")]
+            EstimatorKind::Eskf => {
+                Some(EstimatorVariant::Eskf(crate::estimation::Eskf::new(Default::default())))
+            }
+            #[allow(unreachable_patterns)] // every kind is compiled in on a full build
             _ => None,
         }
     }
@@ -187,6 +199,8 @@ impl EstimatorVariant {
         match *self {
             #[cfg(feature = "estimator-truth")]
             EstimatorVariant::Truth(_) => EstimatorKind::Truth,
+            #[cfg(feature = "estimator-eskf")]
+            EstimatorVariant::Eskf(_) => EstimatorKind::Eskf,
         }
     }
     /// The estimator behind the trait.
@@ -194,6 +208,8 @@ impl EstimatorVariant {
         match *self {
             #[cfg(feature = "estimator-truth")]
             EstimatorVariant::Truth(ref e) => e,
+            #[cfg(feature = "estimator-eskf")]
+            EstimatorVariant::Eskf(ref e) => e,
         }
     }
     /// The estimator behind the trait, mutably.
@@ -201,6 +217,8 @@ impl EstimatorVariant {
         match *self {
             #[cfg(feature = "estimator-truth")]
             EstimatorVariant::Truth(ref mut e) => e,
+            #[cfg(feature = "estimator-eskf")]
+            EstimatorVariant::Eskf(ref mut e) => e,
         }
     }
 }
@@ -213,6 +231,7 @@ mod tests {
     fn names_resolve_and_missing_ones_say_so() {
         assert_eq!(OuterKind::from_name("geometric"), Ok(OuterKind::Geometric));
         assert_eq!(OuterKind::from_name("mpctc"), Err(SelectError::NotCompiled));
+        assert_eq!(EstimatorKind::from_name("eskf").is_ok(), cfg!(feature = "estimator-eskf"));
         assert_eq!(OuterKind::from_name("lqr"), Err(SelectError::Unknown));
         assert_eq!(InnerKind::from_name("pid"), Ok(InnerKind::Pid));
         assert!(EstimatorKind::compiled().any(|k| k == EstimatorKind::Truth));

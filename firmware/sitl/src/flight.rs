@@ -1,17 +1,19 @@
 //! One headless SITL flight: takeoff → hover → mission → land, in lockstep.
 
-use crate::metrics::{ErrorStats, PlannedPath};
-use crate::report::FlightReport;
+use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample};
+use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
+use crate::report::{EstimatorReport, FlightReport};
 use crate::truth_noise::{TruthNoise, TruthPerturber};
 use cyb_core::graph::Trajectory;
 use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
 use cyb_core::sensors::GnssAdapter;
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
-use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
+use cyb_core::types::Odometry;
+use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, OuterKind};
 use cyb_missions::{Environment, FlightPlan, FlightPlanOptions, Mission};
 use cyb_sim::{SensorEvent, SensorEvents, SensorsConfig, SimConfig, Simulator};
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -32,8 +34,10 @@ pub struct FlightOptions {
     pub arm_delay_s: f64,
     /// Extra time allowed after the plan ends before the flight counts as not completed [s].
     pub overtime_s: f64,
-    /// Fly missions whose `env` is outdoor with the outdoor sensor suite (GNSS instead of MoCap).
-    pub outdoor_sensors_for_outdoor_missions: bool,
+    /// The position source; `None` picks it from the mission (MoCap indoors, RTK GNSS outdoors).
+    pub position_source: Option<PositionSource>,
+    /// Faults injected into the position source.
+    pub odometry_faults: OdometryFaults,
     /// Noise on the state the `truth` estimator receives (off by default).
     pub truth_noise: TruthNoise,
     /// Record the true and estimated state every physics step (for replay tests and logs).
@@ -47,16 +51,36 @@ impl Default for FlightOptions {
             selection: Selection {
                 outer: OuterKind::Geometric,
                 inner: InnerKind::Pid,
-                estimator: EstimatorKind::Truth,
+                estimator: EstimatorKind::Eskf,
             },
             stack: StackConfig::default(),
             sim: SimConfig::default(),
             plan: FlightPlanOptions::default(),
             arm_delay_s: 0.2,
             overtime_s: 5.0,
-            outdoor_sensors_for_outdoor_missions: true,
+            position_source: None,
+            odometry_faults: OdometryFaults::default(),
             truth_noise: TruthNoise::default(),
             record_trace: false,
+        }
+    }
+}
+
+/// Which external sensor gives the estimator its position.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PositionSource {
+    /// Motion capture: pose at 200 Hz, 5 ms latency.
+    MoCap,
+    /// RTK GNSS: position and velocity at 10 Hz, 50 ms latency.
+    Gnss,
+}
+
+impl PositionSource {
+    /// The command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            PositionSource::MoCap => "mocap",
+            PositionSource::Gnss => "gnss",
         }
     }
 }
@@ -128,9 +152,18 @@ pub fn fly(
     let start = &mission.start_m;
     let mut sim_config = options.sim;
     sim_config.seed = options.seed;
-    if mission.env == Environment::Outdoor && options.outdoor_sensors_for_outdoor_missions {
-        // Outdoors the position source is RTK GNSS instead of motion capture.
-        sim_config.sensors = SensorsConfig::outdoor();
+    let source = options.position_source.unwrap_or(match mission.env {
+        Environment::Indoor => PositionSource::MoCap,
+        Environment::Outdoor => PositionSource::Gnss,
+    });
+    if source == PositionSource::Gnss {
+        let d = SensorsConfig::outdoor();
+        sim_config.sensors.mocap = d.mocap;
+        sim_config.sensors.gnss.timing = d.gnss.timing;
+    } else {
+        let d = SensorsConfig::default();
+        sim_config.sensors.mocap.timing = d.mocap.timing;
+        sim_config.sensors.gnss.timing = d.gnss.timing;
     }
     sim_config.initial.position_m = Vector3::new(start[0], start[1], 0.0);
     let mut sim = Simulator::new(sim_config).map_err(|e| FlightError::Sim(e.to_string()))?;
@@ -157,6 +190,9 @@ pub fn fly(
     // The sim's world is the ENU frame at its GNSS origin; anchoring the adapter there keeps them equal.
     let mut gnss = GnssAdapter::new(Some(sim.config().sensors.gnss.origin));
     let mut gnss_rejected = 0u32;
+    let mut faults = OdometryFaultInjector::new(options.odometry_faults);
+    let mut est_errors = EstimationErrors::default();
+    let mut step: u64 = 0;
 
     let wall = Instant::now();
     loop {
@@ -169,9 +205,9 @@ pub fn fly(
                 SensorEvent::Baro(s) => stack.on_baro(s),
                 SensorEvent::Mag(s) => stack.on_mag(s),
                 SensorEvent::RotorFeedback(s) => stack.on_rotor_feedback(s),
-                SensorEvent::Odometry(s) => stack.on_odometry(s),
+                SensorEvent::Odometry(s) => inject(&mut faults, &mut stack, s),
                 SensorEvent::Gnss(fix) => match gnss.convert(fix) {
-                    Ok(odom) => stack.on_odometry(&odom),
+                    Ok(odom) => inject(&mut faults, &mut stack, &odom),
                     Err(_) => gnss_rejected = gnss_rejected.saturating_add(1),
                 },
             }
@@ -189,6 +225,14 @@ pub fn fly(
         // Estimate and truth are both taken at `now`, before the physics step.
         let est = stack.state();
         let true_position_m = sim.truth_f64().position_m;
+        // Estimation error every 10 physics steps while armed.
+        if armed_at.is_some()
+            && step.is_multiple_of(10)
+            && let Some((estimate, covariance)) = estimator_view(&stack)
+        {
+            est_errors.add(&truth_sample(&sim), &estimate, covariance.as_ref());
+        }
+        step += 1;
         sim.step(&commands);
 
         if let Some(t_arm) = armed_at {
@@ -229,7 +273,25 @@ pub fn fly(
         mission: mission.name.clone(),
         outer: sel.outer.name().to_string(),
         inner: sel.inner.name().to_string(),
-        estimator: sel.estimator.name().to_string(),
+        estimator: EstimatorReport {
+            name: sel.estimator.name().to_string(),
+            position_source: source.name().to_string(),
+            rms_pos_m: est_errors.rms_position_m(),
+            rms_vel_mps: est_errors.rms_velocity_mps(),
+            rms_att_deg: est_errors.rms_attitude_deg(),
+            nees_mean: est_errors.nees_mean(),
+            samples: est_errors.count(),
+            applied: stack.counters().odometry.applied,
+            rejected: stack.counters().odometry.rejected,
+            ignored: stack.counters().odometry.ignored,
+            not_initialised: stack.counters().odometry.not_initialised,
+            baro_applied_rejected: [stack.counters().baro.applied, stack.counters().baro.rejected],
+            mag_applied_rejected: [stack.counters().mag.applied, stack.counters().mag.rejected],
+            max_position_std_m: est_errors.max_position_std_m(),
+            max_error_step_m: est_errors.max_error_step_m(),
+            fixes_dropped_by_injection: faults.dropped,
+            outliers_injected: faults.outliers,
+        },
         seed: options.seed,
         // Auto-disarm happens only after the plan (mission and landing) has ended on the ground.
         completed: crash.is_none() && stack.completed_flights() > 0,
@@ -257,6 +319,50 @@ pub fn fly(
         saturated_allocations: stack.counters().saturated_allocations,
     };
     Ok(FlightOutcome { report, trace })
+}
+
+/// Passes one position fix through the fault injector to the stack.
+fn inject(faults: &mut OdometryFaultInjector, stack: &mut FlightStack, fix: &Odometry) {
+    match faults.apply(fix) {
+        Injected::Unchanged(f) | Injected::Outlier(f) => stack.on_odometry(&f),
+        Injected::Dropped => {}
+    }
+}
+
+/// The simulator's truth in the estimator's error-state terms.
+fn truth_sample(sim: &Simulator) -> StateSample {
+    let t = sim.truth_f64();
+    let imu = sim.sensors().imu().model();
+    StateSample {
+        position_m: t.position_m,
+        velocity_mps: t.velocity_mps,
+        attitude: t.attitude,
+        accel_bias_mps2: imu.accel_bias_mps2(),
+        gyro_bias_radps: imu.gyro_bias_radps(),
+    }
+}
+
+/// The estimate, its biases and (for the ESKF) its error-state covariance.
+fn estimator_view(stack: &FlightStack) -> Option<(StateSample, Option<Covariance15>)> {
+    let s = stack.state()?;
+    let v3 = |v: &nalgebra::Vector3<f32>| v.map(f64::from);
+    let q = s.attitude.0.into_inner().cast::<f64>();
+    let mut sample = StateSample {
+        position_m: v3(s.position_m.raw()),
+        velocity_mps: v3(s.velocity_mps.raw()),
+        attitude: UnitQuaternion::new_normalize(q),
+        accel_bias_mps2: Vector3::zeros(),
+        gyro_bias_radps: Vector3::zeros(),
+    };
+    let covariance = match stack.estimator() {
+        EstimatorVariant::Eskf(e) => {
+            sample.accel_bias_mps2 = v3(e.accel_bias_mps2().raw());
+            sample.gyro_bias_radps = v3(e.gyro_bias_radps().raw());
+            Some(e.covariance().cast::<f64>())
+        }
+        _ => None,
+    };
+    Some((sample, covariance))
 }
 
 /// The mission segment of the plan as a polyline sampled every millisecond.

@@ -11,5 +11,5 @@ pub mod report;
 pub mod selection;
 pub mod truth_noise;
 
-pub use flight::{FlightError, FlightOptions, FlightOutcome, TraceSample, fly, fly_file};
+pub use flight::{FlightError, FlightOptions, FlightOutcome, PositionSource, TraceSample, fly, fly_file};
 pub use report::FlightReport;

@@ -2,7 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use cyb_core::scheduler::Selection;
-use cyb_sitl::{FlightOptions, fly_file, selection};
+use cyb_sitl::{FlightOptions, PositionSource, fly_file, selection};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -20,7 +20,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Take off, hover, fly a mission, land, and print tracking metrics.
-    Fly(FlyArgs),
+    Fly(Box<FlyArgs>),
     /// List the flight-graph implementations compiled into this build.
     Variants,
 }
@@ -39,12 +39,24 @@ struct FlyArgs {
     /// Inner controller (default: pid).
     #[arg(long)]
     inner: Option<String>,
-    /// Estimator (default: truth).
+    /// Estimator (default: eskf).
     #[arg(long)]
     estimator: Option<String>,
     /// Physics rate [Hz] (at least 1000).
     #[arg(long)]
     physics_rate_hz: Option<f64>,
+    /// Position source for the estimator (default: mocap indoors, gnss outdoors).
+    #[arg(long, value_parser = ["mocap", "gnss"])]
+    position_source: Option<String>,
+    /// Drop every position fix sampled in a window: `START_S,DURATION_S` (sim seconds since boot).
+    #[arg(long, value_name = "START_S,DURATION_S")]
+    fix_dropout: Option<String>,
+    /// Displace one position fix by `--outlier-m` every this many seconds.
+    #[arg(long)]
+    outlier_every_s: Option<f64>,
+    /// Size of an injected outlier, world east [m].
+    #[arg(long, default_value_t = 1.0)]
+    outlier_m: f64,
     /// Mean wind, world ENU, as `E,N,U` [m/s] (default: calm).
     #[arg(long, value_name = "E,N,U")]
     wind_mps: Option<String>,
@@ -70,7 +82,7 @@ fn main() -> ExitCode {
             println!("estimator: {}", list(EstimatorKind::compiled().map(EstimatorKind::name).collect()));
             ExitCode::SUCCESS
         }
-        Command::Fly(args) => match run_fly(args) {
+        Command::Fly(args) => match run_fly(*args) {
             Ok(()) => ExitCode::SUCCESS,
             Err(msg) => {
                 eprintln!("error: {msg}");
@@ -120,6 +132,36 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
             return Err(format!("--gust-std-mps {std}: must be between 0 and 20 m/s"));
         }
         options.sim.wind.gust_std_mps = nalgebra::Vector3::repeat(std);
+    }
+    options.position_source = match args.position_source.as_deref() {
+        Some("mocap") => Some(PositionSource::MoCap),
+        Some("gnss") => Some(PositionSource::Gnss),
+        _ => None,
+    };
+    if let Some(text) = &args.fix_dropout {
+        let parts: Vec<f64> = text
+            .split(',')
+            .map(|p| p.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| format!("--fix-dropout '{text}': expected START_S,DURATION_S as two numbers"))?;
+        match parts[..] {
+            [start, duration]
+                if start.is_finite() && duration.is_finite() && start >= 0.0 && duration > 0.0 =>
+            {
+                options.odometry_faults.dropout = Some((start, duration));
+            }
+            _ => return Err(format!("--fix-dropout '{text}': need START_S ≥ 0 and DURATION_S > 0")),
+        }
+    }
+    if let Some(period) = args.outlier_every_s {
+        if !(period.is_finite() && period >= 0.1) {
+            return Err(format!("--outlier-every-s {period}: must be at least 0.1 s"));
+        }
+        if !(args.outlier_m.is_finite() && args.outlier_m.abs() <= 100.0) {
+            return Err(format!("--outlier-m {}: must be finite and within ±100 m", args.outlier_m));
+        }
+        options.odometry_faults.outlier_period_s = Some(period);
+        options.odometry_faults.outlier_offset_m = args.outlier_m as f32;
     }
     if let Some(std) = args.truth_noise_m {
         if !(std.is_finite() && (0.0..=1.0).contains(&std)) {

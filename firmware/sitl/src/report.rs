@@ -3,6 +3,47 @@
 use serde::Serialize;
 use std::fmt;
 
+/// The estimator's part of a flight report. Errors are the estimate against the simulator's truth,
+/// sampled every 10 physics steps from arming on; counts are of position fixes.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EstimatorReport {
+    /// Implementation name.
+    pub name: String,
+    /// `mocap` or `gnss`.
+    pub position_source: String,
+    /// RMS position error (3-D) [m].
+    pub rms_pos_m: f64,
+    /// RMS velocity error (3-D) [m/s].
+    pub rms_vel_mps: f64,
+    /// RMS attitude error (rotation angle) [deg].
+    pub rms_att_deg: f64,
+    /// Mean NEES of the 15-dimensional error state (null for estimators without a covariance).
+    pub nees_mean: Option<f64>,
+    /// Comparisons made.
+    pub samples: usize,
+    /// Fixes fused.
+    pub applied: u32,
+    /// Fixes refused by the innovation gate.
+    pub rejected: u32,
+    /// Fixes ignored (too old for the history, or unused by this estimator).
+    pub ignored: u32,
+    /// Fixes that arrived before initialisation.
+    pub not_initialised: u32,
+    /// Barometer samples fused and refused.
+    pub baro_applied_rejected: [u32; 2],
+    /// Magnetometer samples fused and refused.
+    pub mag_applied_rejected: [u32; 2],
+    /// Largest position 1-σ the estimator reported while armed (mean of the three axes) [m].
+    pub max_position_std_m: f64,
+    /// Largest change of the position error between two comparisons 10 ms apart [m]: a jump of the
+    /// estimate that the vehicle did not make (re-acquisition after a dropout shows here).
+    pub max_error_step_m: f64,
+    /// Fixes removed by the fault injector (dropout).
+    pub fixes_dropped_by_injection: u32,
+    /// Outliers made by the fault injector.
+    pub outliers_injected: u32,
+}
+
 /// Result of one SITL flight. Errors are the paper's: distance to the nearest point of the planned
 /// path, over the mission segment only.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -13,8 +54,8 @@ pub struct FlightReport {
     pub outer: String,
     /// Inner-loop implementation.
     pub inner: String,
-    /// Estimator implementation.
-    pub estimator: String,
+    /// The estimator and how well it did against the simulator's truth.
+    pub estimator: EstimatorReport,
     /// Master seed.
     pub seed: u64,
     /// Took off, flew the whole mission, landed and disarmed, without a crash.
@@ -77,8 +118,8 @@ impl fmt::Display for FlightReport {
         writeln!(f, "mission   {}  ({verdict})", self.mission)?;
         writeln!(
             f,
-            "stack     outer={} inner={} estimator={} seed={}",
-            self.outer, self.inner, self.estimator, self.seed
+            "stack     outer={} inner={} estimator={} ({}) seed={}",
+            self.outer, self.inner, self.estimator.name, self.estimator.position_source, self.seed
         )?;
         writeln!(
             f,
@@ -89,6 +130,13 @@ impl fmt::Display for FlightReport {
             f,
             "error     rms {:.3} m  p95 {:.3} m  max {:.3} m   (true position: rms {:.3} m)",
             self.rms_error_m, self.p95_error_m, self.max_error_m, self.rms_error_true_m
+        )?;
+        let e = &self.estimator;
+        let nees = e.nees_mean.map_or("–".to_string(), |n| format!("{n:.1} (15 if consistent)"));
+        writeln!(
+            f,
+            "estimate  rms {:.4} m  {:.4} m/s  {:.3}°  NEES {nees}  fixes {} fused, {} rejected",
+            e.rms_pos_m, e.rms_vel_mps, e.rms_att_deg, e.applied, e.rejected
         )?;
         write!(
             f,

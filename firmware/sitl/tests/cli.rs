@@ -77,7 +77,11 @@ fn slow_circle_flies_and_reports_one_json_object() {
     assert_eq!(v["mission"], "indoor_circle_slow");
     assert_eq!(v["outer"], "geometric");
     assert_eq!(v["inner"], "pid");
-    assert_eq!(v["estimator"], "truth");
+    assert_eq!(v["estimator"]["name"], "eskf");
+    assert_eq!(v["estimator"]["position_source"], "mocap");
+    for key in ["rms_pos_m", "rms_vel_mps", "rms_att_deg", "nees_mean", "rejected"] {
+        assert!(v["estimator"].get(key).is_some(), "estimator lacks {key}: {}", v["estimator"]);
+    }
     assert_eq!(v["seed"], 7);
     assert_eq!(v["completed"], true);
     assert_eq!(v["crashed"], false);

@@ -21,7 +21,7 @@ struct Args {
     #[arg(long, default_value = "pid")]
     inner: String,
     /// Estimator.
-    #[arg(long, default_value = "truth")]
+    #[arg(long, default_value = "eskf")]
     estimator: String,
     /// Master seed.
     #[arg(long, default_value_t = 1)]

@@ -294,6 +294,10 @@ impl FlightStack {
     pub fn completed_flights(&self) -> u32 {
         self.supervisor.completed_flights()
     }
+    /// The estimator in use (for diagnostics such as its covariance).
+    pub fn estimator(&self) -> &EstimatorVariant {
+        &self.estimator
+    }
     /// The current estimate.
     pub fn state(&self) -> Option<VehicleState> {
         self.estimator.as_dyn().state()

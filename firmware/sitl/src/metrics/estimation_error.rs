@@ -47,6 +47,9 @@ pub struct EstimationErrors {
     nees_count: usize,
     nees_failures: usize,
     count: usize,
+    last_position_error: Option<Vector3<f64>>,
+    max_error_step_m: f64,
+    max_position_std_m: f64,
 }
 
 impl EstimationErrors {
@@ -55,6 +58,14 @@ impl EstimationErrors {
         let dp = truth.position_m - estimate.position_m;
         let dv = truth.velocity_mps - estimate.velocity_mps;
         let dth = attitude_error_rad(&estimate.attitude, &truth.attitude);
+        if let Some(last) = self.last_position_error {
+            self.max_error_step_m = self.max_error_step_m.max((dp - last).norm());
+        }
+        self.last_position_error = Some(dp);
+        if let Some(p) = covariance {
+            let std = ((p[(0, 0)] + p[(1, 1)] + p[(2, 2)]) / 3.0).max(0.0).sqrt();
+            self.max_position_std_m = self.max_position_std_m.max(std);
+        }
         self.sum_pos_sq += dp.norm_squared();
         self.sum_vel_sq += dv.norm_squared();
         self.sum_att_sq += dth.norm_squared();
@@ -100,6 +111,14 @@ impl EstimationErrors {
     /// Mean NEES, or `None` without covariance samples.
     pub fn nees_mean(&self) -> Option<f64> {
         (self.nees_count > 0).then(|| self.sum_nees / self.nees_count as f64)
+    }
+    /// Largest change of the position error between consecutive comparisons [m].
+    pub fn max_error_step_m(&self) -> f64 {
+        self.max_error_step_m
+    }
+    /// Largest position 1-σ seen (RMS of the three axes) [m].
+    pub fn max_position_std_m(&self) -> f64 {
+        self.max_position_std_m
     }
     /// Samples whose covariance was not positive definite.
     pub fn nees_failures(&self) -> usize {
