@@ -138,7 +138,17 @@ impl Ground {
 
     /// Resolves contact for the state at the end of a step at `time`. Returns the velocity change the
     /// floor applied, world [m/s] (zero when airborne).
-    pub fn resolve(&mut self, state: &mut RigidBodyState, time: TimeUs) -> Vector3<f64> {
+    ///
+    /// A body that was already resting on the floor before the step (`previous`) and is still pressed
+    /// onto it keeps its attitude and horizontal position: static friction holds it, so it neither
+    /// turns nor creeps under torques too small to lift it. (Zeroing only the rate would let the
+    /// attitude turn inside the step while the gyro reads zero.)
+    pub fn resolve(
+        &mut self,
+        state: &mut RigidBodyState,
+        previous: &RigidBodyState,
+        time: TimeUs,
+    ) -> Vector3<f64> {
         if !self.config.enabled || state.position_m.z > 0.0 {
             self.in_contact = false;
             return Vector3::zeros();
@@ -165,6 +175,14 @@ impl Ground {
             let keep = (horizontal_mps - friction_mps).max(0.0) / horizontal_mps;
             v.x *= keep;
             v.y *= keep;
+        }
+        let resting = self.in_contact && v.xy().norm() < 1e-3;
+        if resting {
+            state.attitude = previous.attitude;
+            state.position_m.x = previous.position_m.x;
+            state.position_m.y = previous.position_m.y;
+            v.x = 0.0;
+            v.y = 0.0;
         }
         state.velocity_mps = v;
         state.body_rate_radps = Vector3::zeros();
@@ -202,12 +220,28 @@ mod tests {
             velocity_mps: Vector3::new(1.0, 0.0, -0.5),
             ..Default::default()
         };
-        let dv = g.resolve(&mut s, TimeUs(0));
+        let previous = s;
+        let dv = g.resolve(&mut s, &previous, TimeUs(0));
         assert_eq!(s.position_m.z, 0.0);
         assert_eq!(s.velocity_mps.z, 0.0);
         assert!((s.velocity_mps.x - 0.7).abs() < 1e-12);
         assert!((dv.z - 0.5).abs() < 1e-12);
         assert!(g.crash().is_none());
         assert!(g.last_touchdown().is_none(), "already resting: not a touchdown");
+    }
+
+    #[test]
+    fn a_resting_body_does_not_turn_under_a_small_torque() {
+        let mut g = Ground::new(GroundConfig::default(), true);
+        let previous = RigidBodyState::default();
+        // Inside the step the body turned a little about z and crept sideways.
+        let mut s = previous;
+        s.position_m = Vector3::new(1e-4, 0.0, -1e-7);
+        s.attitude = nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 1e-3);
+        s.body_rate_radps = Vector3::new(0.0, 0.0, 1.0);
+        g.resolve(&mut s, &previous, TimeUs(1000));
+        assert_eq!(s.attitude, previous.attitude);
+        assert_eq!(s.position_m, Vector3::zeros());
+        assert_eq!(s.body_rate_radps, Vector3::zeros());
     }
 }

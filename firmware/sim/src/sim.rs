@@ -118,6 +118,7 @@ impl Simulator {
         let (target, invalid) = self.rotors.target_speeds(cmd);
         self.invalid_throttle_count = self.invalid_throttle_count.saturating_add(u64::from(invalid));
         let start = *self.rotors.speeds_radps();
+        let previous = self.body.state;
         let mid = self.lag.speeds_at(&start, &target, RkStage::Mid);
         let end = self.lag.speeds_at(&start, &target, RkStage::End);
 
@@ -134,7 +135,7 @@ impl Simulator {
         self.rotors.set_speeds_radps(&end);
 
         self.time = TimeUs(self.time.0.saturating_add(self.period_us));
-        let contact_dv_mps = self.ground.resolve(&mut self.body.state, self.time);
+        let contact_dv_mps = self.ground.resolve(&mut self.body.state, &previous, self.time);
         self.refresh_truth(contact_dv_mps);
         self.sensors.update(&self.truth);
     }

@@ -21,8 +21,9 @@ fn run(seed: u64) -> (Vec<Truth>, Vec<SensorEvent>) {
     let mut truth = Vec::new();
     let mut stream = Vec::new();
     let mut events = SensorEvents::new();
-    let mut cmd = uniform_command(0.4, 4);
-    cmd.throttle[0] = 0.42;
+    // Enough thrust to lift off (a vehicle resting on the floor is held by friction).
+    let mut cmd = uniform_command(0.45, 4);
+    cmd.throttle[0] = 0.47;
     for _ in 0..2000 {
         sim.step(&cmd);
         truth.push(*sim.truth_f64());

@@ -2,8 +2,9 @@
 
 use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample};
 use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
-use crate::report::{EstimatorReport, FlightReport};
+use crate::report::{EstimationSummary, EstimatorReport, FlightReport};
 use crate::truth_noise::{TruthNoise, TruthPerturber};
+use cyb_core::estimation::{Eskf, EskfConfig};
 use cyb_core::graph::Trajectory;
 use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
 use cyb_core::sensors::GnssAdapter;
@@ -38,6 +39,8 @@ pub struct FlightOptions {
     pub position_source: Option<PositionSource>,
     /// Faults injected into the position source.
     pub odometry_faults: OdometryFaults,
+    /// ESKF configuration (used when the estimator is `eskf`).
+    pub eskf: EskfConfig,
     /// Noise on the state the `truth` estimator receives (off by default).
     pub truth_noise: TruthNoise,
     /// Record the true and estimated state every physics step (for replay tests and logs).
@@ -60,6 +63,7 @@ impl Default for FlightOptions {
             overtime_s: 5.0,
             position_source: None,
             odometry_faults: OdometryFaults::default(),
+            eskf: EskfConfig::default(),
             truth_noise: TruthNoise::default(),
             record_trace: false,
         }
@@ -170,8 +174,11 @@ pub fn fly(
     let vehicle = sim.config().vehicle;
     let mut stack =
         FlightStack::new(vehicle, options.stack, options.selection).map_err(FlightError::Stack)?;
-    // A fresh stack is disarmed, so loading cannot be refused.
+    // A fresh stack is disarmed, so neither can be refused.
     let _ = stack.load_trajectory(&plan.trajectory);
+    if options.selection.estimator == EstimatorKind::Eskf {
+        let _ = stack.set_estimator(EstimatorVariant::Eskf(Eskf::new(options.eskf)));
+    }
 
     let uses_truth = options.selection.estimator == EstimatorKind::Truth;
     let mut perturber = TruthPerturber::new(options.truth_noise, options.seed);
@@ -192,6 +199,7 @@ pub fn fly(
     let mut gnss_rejected = 0u32;
     let mut faults = OdometryFaultInjector::new(options.odometry_faults);
     let mut est_errors = EstimationErrors::default();
+    let mut est_errors_mission = EstimationErrors::default();
     let mut step: u64 = 0;
 
     let wall = Instant::now();
@@ -230,7 +238,12 @@ pub fn fly(
             && step.is_multiple_of(10)
             && let Some((estimate, covariance)) = estimator_view(&stack)
         {
-            est_errors.add(&truth_sample(&sim), &estimate, covariance.as_ref());
+            let truth = truth_sample(&sim);
+            est_errors.add(&truth, &estimate, covariance.as_ref());
+            let t_plan = armed_at.map_or(0.0, |t| now.secs_since(t) as f64);
+            if t_plan >= mission_window.0 && t_plan <= mission_window.1 {
+                est_errors_mission.add(&truth, &estimate, covariance.as_ref());
+            }
         }
         step += 1;
         sim.step(&commands);
@@ -280,6 +293,13 @@ pub fn fly(
             rms_vel_mps: est_errors.rms_velocity_mps(),
             rms_att_deg: est_errors.rms_attitude_deg(),
             nees_mean: est_errors.nees_mean(),
+            nees_blocks: est_errors.block_nees_mean(),
+            mission: EstimationSummary {
+                rms_pos_m: est_errors_mission.rms_position_m(),
+                rms_vel_mps: est_errors_mission.rms_velocity_mps(),
+                rms_att_deg: est_errors_mission.rms_attitude_deg(),
+                nees_mean: est_errors_mission.nees_mean(),
+            },
             samples: est_errors.count(),
             applied: stack.counters().odometry.applied,
             rejected: stack.counters().odometry.rejected,

@@ -48,6 +48,9 @@ struct FlyArgs {
     /// Position source for the estimator (default: mocap indoors, gnss outdoors).
     #[arg(long, value_parser = ["mocap", "gnss"])]
     position_source: Option<String>,
+    /// Fuse every measurement on arrival instead of at its sample time (for comparison).
+    #[arg(long)]
+    no_latency_compensation: bool,
     /// Drop every position fix sampled in a window: `START_S,DURATION_S` (sim seconds since boot).
     #[arg(long, value_name = "START_S,DURATION_S")]
     fix_dropout: Option<String>,
@@ -133,6 +136,7 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         }
         options.sim.wind.gust_std_mps = nalgebra::Vector3::repeat(std);
     }
+    options.eskf.latency_compensation = !args.no_latency_compensation;
     options.position_source = match args.position_source.as_deref() {
         Some("mocap") => Some(PositionSource::MoCap),
         Some("gnss") => Some(PositionSource::Gnss),

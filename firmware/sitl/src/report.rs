@@ -3,8 +3,22 @@
 use serde::Serialize;
 use std::fmt;
 
+/// Estimation errors over one stretch of a flight.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct EstimationSummary {
+    /// RMS position error (3-D) [m].
+    pub rms_pos_m: f64,
+    /// RMS velocity error (3-D) [m/s].
+    pub rms_vel_mps: f64,
+    /// RMS attitude error (rotation angle) [deg].
+    pub rms_att_deg: f64,
+    /// Mean NEES (null without a covariance).
+    pub nees_mean: Option<f64>,
+}
+
 /// The estimator's part of a flight report. Errors are the estimate against the simulator's truth,
-/// sampled every 10 physics steps from arming on; counts are of position fixes.
+/// sampled every 10 physics steps from arming to the end of the run (`mission`: the mission segment
+/// only); counts are of position fixes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct EstimatorReport {
     /// Implementation name.
@@ -19,6 +33,10 @@ pub struct EstimatorReport {
     pub rms_att_deg: f64,
     /// Mean NEES of the 15-dimensional error state (null for estimators without a covariance).
     pub nees_mean: Option<f64>,
+    /// The same errors over the mission segment only (takeoff, hover and landing left out).
+    pub mission: EstimationSummary,
+    /// Mean NEES per 3-block: position, velocity, attitude, accel bias, gyro bias (3 each if consistent).
+    pub nees_blocks: Option<[f64; 5]>,
     /// Comparisons made.
     pub samples: usize,
     /// Fixes fused.

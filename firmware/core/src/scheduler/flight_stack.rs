@@ -68,7 +68,7 @@ impl core::fmt::Display for StackError {
     }
 }
 
-/// Why a trajectory was not loaded.
+/// Why a trajectory or estimator was not loaded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LoadRefused {
     /// The vehicle is flying; a swap mid-flight is not allowed here.
@@ -150,6 +150,15 @@ impl FlightStack {
             return Err(LoadRefused::Flying);
         }
         self.trajectory = Some(trajectory.clone());
+        Ok(())
+    }
+
+    /// Replaces the estimator (e.g. one built with a non-default configuration). Refused while flying.
+    pub fn set_estimator(&mut self, estimator: EstimatorVariant) -> Result<(), LoadRefused> {
+        if self.supervisor.mode() == FlightMode::Flying {
+            return Err(LoadRefused::Flying);
+        }
+        self.estimator = estimator;
         Ok(())
     }
 

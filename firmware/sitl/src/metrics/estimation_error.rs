@@ -44,6 +44,7 @@ pub struct EstimationErrors {
     sum_vel_sq: f64,
     sum_att_sq: f64,
     sum_nees: f64,
+    sum_block_nees: [f64; 5],
     nees_count: usize,
     nees_failures: usize,
     count: usize,
@@ -80,8 +81,12 @@ impl EstimationErrors {
             match p.cholesky() {
                 Some(ch) => {
                     let nees = dx.dot(&ch.solve(&dx));
-                    if nees.is_finite() {
+                    let blocks = block_nees(&dx, p);
+                    if nees.is_finite() && blocks.iter().all(|b| b.is_finite()) {
                         self.sum_nees += nees;
+                        for (sum, b) in self.sum_block_nees.iter_mut().zip(blocks) {
+                            *sum += b;
+                        }
                         self.nees_count += 1;
                     } else {
                         self.nees_failures += 1;
@@ -120,10 +125,28 @@ impl EstimationErrors {
     pub fn max_position_std_m(&self) -> f64 {
         self.max_position_std_m
     }
+    /// Mean NEES of each 3-dimensional block (position, velocity, attitude, accel bias, gyro bias)
+    /// against its marginal covariance; 3 each for a consistent filter.
+    pub fn block_nees_mean(&self) -> Option<[f64; 5]> {
+        (self.nees_count > 0).then(|| self.sum_block_nees.map(|s| s / self.nees_count as f64))
+    }
     /// Samples whose covariance was not positive definite.
     pub fn nees_failures(&self) -> usize {
         self.nees_failures
     }
+}
+
+/// `δx_bᵀ P_bb⁻¹ δx_b` for each of the five 3-blocks (∞ where a block is not positive definite).
+fn block_nees(dx: &SVector<f64, 15>, p: &Covariance15) -> [f64; 5] {
+    let mut out = [f64::INFINITY; 5];
+    for (b, slot) in out.iter_mut().enumerate() {
+        let e = dx.fixed_rows::<3>(3 * b).into_owned();
+        let pb = p.fixed_view::<3, 3>(3 * b, 3 * b).into_owned();
+        if let Some(ch) = pb.cholesky() {
+            *slot = e.dot(&ch.solve(&e));
+        }
+    }
+    out
 }
 
 #[cfg(test)]

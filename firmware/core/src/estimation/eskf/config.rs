@@ -25,7 +25,10 @@ pub struct ProcessNoise {
     pub accel_noise_density_mps2_rthz: f32,
     /// Accelerometer bias random-walk density [m/s³/√Hz] (default 6e-3).
     pub accel_bias_walk_mps3_rthz: f32,
-    /// Tuning factor multiplying every variance of `Q` (default 1, ≥ 1 makes the filter humbler).
+    /// Tuning factor multiplying every variance of `Q` (≥ 1 makes the filter humbler). Default 1.5:
+    /// the densities alone leave the filter over-confident in SITL (average NEES ≈ 18–21 instead of
+    /// 15 on the MoCap mid missions, mostly attitude); 1.5 puts it inside the 20-seed 95 % band
+    /// (`cyb-nees`).
     pub inflation: f32,
 }
 
@@ -36,7 +39,7 @@ impl Default for ProcessNoise {
             gyro_bias_walk_radps2_rthz: 3.9e-5,
             accel_noise_density_mps2_rthz: 4.0e-3,
             accel_bias_walk_mps3_rthz: 6.0e-3,
-            inflation: 1.0,
+            inflation: 1.5,
         }
     }
 }
@@ -119,7 +122,11 @@ impl Default for OdometryNoiseFloor {
 pub struct BaroConfig {
     /// White noise of one sample [m] (default 0.1).
     pub noise_std_m: f32,
-    /// Uncertainty of the tracked offset, added to the measurement variance [m] (default 0.05).
+    /// Uncertainty of the tracked offset, added to the measurement variance [m] (default 0.3). The
+    /// offset error is slow (it starts as the first sample's noise and follows the sensor's drift),
+    /// so treating it as white noise at 50 Hz would make the filter over-confident in height; 0.3 m
+    /// keeps the barometer a weak aid next to MoCap or RTK GNSS (SITL: GNSS position NEES block
+    /// 5.1 → ≈ 3 with it, measured by `cyb-nees`).
     pub offset_std_m: f32,
     /// Time constant of the offset tracker [s] (default 20 s).
     pub offset_time_const_s: f32,
@@ -127,7 +134,7 @@ pub struct BaroConfig {
 
 impl Default for BaroConfig {
     fn default() -> Self {
-        Self { noise_std_m: 0.1, offset_std_m: 0.05, offset_time_const_s: 20.0 }
+        Self { noise_std_m: 0.1, offset_std_m: 0.3, offset_time_const_s: 20.0 }
     }
 }
 
@@ -136,8 +143,11 @@ impl Default for BaroConfig {
 pub struct MagConfig {
     /// The Earth field in the world, ENU [gauss] (default 0.21 G north, 0.43 G down).
     pub field_world_gauss: Vector3<f32>,
-    /// 1-σ of the derived heading [rad] (default 0.05).
+    /// 1-σ of the derived heading [rad] (default 0.03: about the simulator's 0.005 G per-axis noise over
+    /// its 0.21 G horizontal field, with margin for tilt errors).
     pub heading_std_rad: f32,
+    /// Largest tilt at which a heading is fused [rad] (default 0.35 ≈ 20°; see the `mag` module).
+    pub max_tilt_rad: f32,
     /// Smallest horizontal field (measured, levelled) that still defines a heading [gauss] (default 0.05).
     pub min_horizontal_gauss: f32,
     /// Oldest magnetometer sample used for the initial yaw of a GNSS start [s] (default 1.0).
@@ -148,7 +158,8 @@ impl Default for MagConfig {
     fn default() -> Self {
         Self {
             field_world_gauss: Vector3::new(0.0, 0.21, -0.43),
-            heading_std_rad: 0.05,
+            heading_std_rad: 0.03,
+            max_tilt_rad: 0.35,
             min_horizontal_gauss: 0.05,
             init_max_age_s: 1.0,
         }

@@ -27,6 +27,8 @@ pub enum Fate {
     TooOld,
     /// Before initialisation.
     NotInitialised,
+    /// The measurement model does not hold in the current state (reported as `Ignored`).
+    OutOfEnvelope,
 }
 
 impl Fate {
@@ -39,6 +41,7 @@ impl Fate {
             Fate::NonFinite => UpdateOutcome::Rejected { nis: f32::INFINITY },
             Fate::TooOld => UpdateOutcome::Ignored,
             Fate::NotInitialised => UpdateOutcome::NotInitialised,
+            Fate::OutOfEnvelope => UpdateOutcome::Ignored,
         }
     }
 }
@@ -50,6 +53,7 @@ impl From<Result<Option<f32>, UpdateFailure>> for Fate {
             Err(UpdateFailure::Rejected { nis }) => Fate::Rejected { nis },
             Err(UpdateFailure::Singular) => Fate::Singular,
             Err(UpdateFailure::NonFinite) => Fate::NonFinite,
+            Err(UpdateFailure::OutOfEnvelope) => Fate::OutOfEnvelope,
         }
     }
 }
@@ -69,6 +73,8 @@ pub struct SourceCounters {
     pub too_old: u32,
     /// Non-finite measurement or σ.
     pub non_finite: u32,
+    /// Outside the model's envelope (e.g. magnetometer above its tilt limit).
+    pub out_of_envelope: u32,
     /// NIS of the last gated innovation (applied or rejected).
     pub last_nis: Option<f32>,
 }
@@ -92,6 +98,7 @@ impl SourceCounters {
             Fate::NonFinite => bump(&mut self.non_finite),
             Fate::TooOld => bump(&mut self.too_old),
             Fate::NotInitialised => bump(&mut self.not_initialised),
+            Fate::OutOfEnvelope => bump(&mut self.out_of_envelope),
         }
         fate.outcome()
     }

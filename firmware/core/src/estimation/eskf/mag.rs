@@ -1,18 +1,22 @@
-//! Magnetometer heading: a 1-D, yaw-only update against a configured world field.
+//! Magnetometer heading: a 1-D update against a configured world field.
 //!
-//! The measured body field is levelled with the estimated attitude, `m_w = R(q̂) m_b`, and its
+//! The measured body field is levelled with the estimated attitude, `v = R(q̂) m_b`, and its
 //! heading compared with that of the world field `B`:
 //!
 //! ```text
-//! ψ(v)  = atan2(v_y, v_x)               (heading of the horizontal part, from east, CCW)
-//! ν     = wrap(ψ(B) − ψ(R(q̂) m_b))      ∈ (−π, π]
-//! H     = [ 0  0  e_zᵀR(q̂)  0  0 ]       (world-z part of the body-axis error δθ)
+//! ψ(v)  = atan2(v_y, v_x)                      (heading of the horizontal part, from east, CCW)
+//! ν     = wrap(ψ(B) − ψ(R(q̂) m_b))             ∈ (−π, π]
+//! H_θ   = −(1/|B_h|²) [−B_y, B_x, 0] R(q̂) [b̂]×   with b̂ = R(q̂)ᵀ B, the predicted body field
 //! ```
 //!
-//! A rotation about world up by `δψ` is `q̂ ⊗ Exp(R̂ᵀ e_z δψ)` and turns `ψ(R m_b)` by exactly `δψ`,
-//! so `H` is the derivative of `ν` along yaw. `H` deliberately has no tilt part: a magnetic
-//! disturbance (or the field's inclination under a tilt error) then moves yaw only, never roll or
-//! pitch — apart from what the cross-covariance in `P` carries.
+//! For a true attitude `q̂ ⊗ Exp(δθ)`, `m_b = Exp(−δθ) b̂`, so `v ≈ B + R(q̂)[b̂]× δθ` and `ν ≈ H_θ δθ`.
+//! Along a rotation about world up (`δθ = R̂ᵀ e_z ε`) `H_θ δθ = ε`. `H` keeps its tilt part: with the
+//! field's inclination (0.43 G down against 0.21 G horizontal) a tilt error leaks into the heading by
+//! about twice its size, and a yaw-only `H` would book that leak as yaw (and then as gyro bias).
+//!
+//! A heading is not fused above [`MagConfig::max_tilt_rad`] (counted as ignored): the levelled
+//! horizontal field shrinks and the small-angle model degrades there; in agile flight yaw is
+//! observable from the accelerations the position source sees.
 
 use super::config::MagConfig;
 use super::nominal::{IDX_ATTITUDE, NominalState};
@@ -51,14 +55,22 @@ pub fn linearise(
     if !field_body_gauss.iter().all(|c| c.is_finite()) {
         return Err(UpdateFailure::NonFinite);
     }
+    let r = x.attitude.to_rotation_matrix().into_inner();
+    if r[(2, 2)] < libm::cosf(cfg.max_tilt_rad) {
+        return Err(UpdateFailure::OutOfEnvelope);
+    }
     let psi_ref =
         heading_rad(&cfg.field_world_gauss, cfg.min_horizontal_gauss).ok_or(UpdateFailure::Singular)?;
     let psi_meas = heading_rad(&(x.attitude * field_body_gauss), cfg.min_horizontal_gauss)
         .ok_or(UpdateFailure::Singular)?;
-    let r = x.attitude.to_rotation_matrix().into_inner();
+    let b = cfg.field_world_gauss;
+    let h_sq = b.x * b.x + b.y * b.y;
+    let b_body = x.attitude.inverse_transform_vector(&b);
+    let grad = Vector3::new(-b.y, b.x, 0.0) * (-1.0 / h_sq);
+    let row = grad.transpose() * r * b_body.cross_matrix();
     let mut h = SMatrix::<f32, 1, 15>::zeros();
     for j in 0..3 {
-        h[(0, IDX_ATTITUDE + j)] = r[(2, j)];
+        h[(0, IDX_ATTITUDE + j)] = row[(0, j)];
     }
     Ok(Linearised {
         innovation: SVector::from([wrap_pi(psi_ref - psi_meas)]),
@@ -72,22 +84,24 @@ mod tests {
     use super::super::nominal::{ERROR_STATE_DIM, IDX_ATTITUDE, Vector15};
     use super::*;
 
-    /// Along every error component but tilt, `H` matches finite differences of the measurement
-    /// model `m_b = R(x)ᵀ B`; along world yaw it is exact; tilt columns are zero by design.
+    /// `H` matches finite differences of the measurement model `m_b = R(x)ᵀ B` along every error
+    /// component, tilt included; along world yaw it is exactly 1.
     #[test]
     fn jacobian_matches_finite_differences_along_yaw() {
-        let cfg = MagConfig::default();
+        let cfg = MagConfig { max_tilt_rad: 1.0, ..MagConfig::default() };
         let mut x = NominalState::zero();
         x.attitude = UnitQuaternion::from_euler_angles(0.3, -0.2, 0.8);
         let b = cfg.field_world_gauss;
         let lin = |t: &NominalState| linearise(&x, &t.attitude.inverse_transform_vector(&b), &cfg);
         let h = lin(&x).map(|l| l.jacobian).unwrap_or_default();
         let eps = 1e-3;
-        for i in (0..ERROR_STATE_DIM).filter(|i| !(IDX_ATTITUDE..IDX_ATTITUDE + 3).contains(i)) {
+        for i in 0..ERROR_STATE_DIM {
             let mut dx = Vector15::zeros();
             dx[i] = eps;
             let nu = lin(&x.boxplus(&dx)).map(|l| l.innovation[0]).unwrap_or(f32::NAN);
-            assert!((nu / eps - h[(0, i)]).abs() < 1e-3, "column {i}");
+            // One-sided difference: allow its O(ε) curvature error, relative to the slope.
+            let tol = 1e-3 + 5e-3 * h[(0, i)].abs();
+            assert!((nu / eps - h[(0, i)]).abs() < tol, "column {i}: fd {} vs h {}", nu / eps, h[(0, i)]);
         }
         // A pure world-yaw perturbation δθ = R̂ᵀ e_z ε.
         let axis = x.attitude.inverse_transform_vector(&Vector3::z());
@@ -95,6 +109,17 @@ mod tests {
         dx.fixed_rows_mut::<3>(IDX_ATTITUDE).copy_from(&(axis * eps));
         let nu = lin(&x.boxplus(&dx)).map(|l| l.innovation[0]).unwrap_or(f32::NAN);
         assert!((nu - (h * dx)[0]).abs() < 2e-5 && (nu - eps).abs() < 2e-5, "{nu}");
+    }
+
+    #[test]
+    fn no_heading_update_above_the_tilt_limit() {
+        let cfg = MagConfig::default();
+        let mut x = NominalState::zero();
+        x.attitude = UnitQuaternion::from_euler_angles(cfg.max_tilt_rad + 0.05, 0.0, 0.3);
+        let m_b = x.attitude.inverse_transform_vector(&cfg.field_world_gauss);
+        assert!(matches!(linearise(&x, &m_b, &cfg), Err(UpdateFailure::OutOfEnvelope)));
+        x.attitude = UnitQuaternion::from_euler_angles(cfg.max_tilt_rad - 0.05, 0.0, 0.3);
+        assert!(linearise(&x, &m_b, &cfg).is_ok());
     }
 
     #[test]

@@ -332,7 +332,10 @@ impl Estimator for Eskf {
             return UpdateOutcome::Ignored;
         }
         self.last_imu = Some(*imu);
-        let (g, a) = (imu.gyro_radps.into_raw(), imu.accel_mps2.into_raw());
+        // Trapezoidal input: the mean of the samples at both ends of the interval (second-order in dt;
+        // the end sample alone lags the true mean rate by half a step).
+        let g = (imu.gyro_radps.into_raw() + prev.gyro_radps.into_raw()) * 0.5;
+        let a = (imu.accel_mps2.into_raw() + prev.accel_mps2.into_raw()) * 0.5;
         if let Some(u) = self.accumulator.push(imu.time, dt_s, &g, &a, self.config.predict_decimation) {
             self.predict_step(&u);
         }

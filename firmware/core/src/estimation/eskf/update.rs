@@ -41,6 +41,9 @@ pub enum UpdateFailure {
     Singular,
     /// The measurement itself was non-finite or degenerate before linearisation.
     NonFinite,
+    /// The model does not hold in the current state (e.g. the magnetometer heading above its tilt
+    /// limit); nothing was fused.
+    OutOfEnvelope,
 }
 
 /// Fuses `m` into `(x, p)` with NIS gate `gate`; returns the NIS when applied (module docs).
