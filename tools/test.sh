@@ -37,3 +37,6 @@ cargo run --quiet --release -p cyb-tools --bin cyb-sweep -- --check --estimator 
 
 step "SITL real-time factor (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-bench-rtf -- --runs 3
+
+step "ESKF cost on the host (release)"
+cargo run --quiet --release -p cyb-tools --bin cyb-bench-eskf -- --batches 5

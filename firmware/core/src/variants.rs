@@ -109,7 +109,7 @@ pub enum InnerVariant {
 
 /// The estimators compiled in.
 ///
-/// The variants differ a lot in size (the ESKF keeps ~45 kB of history); only one estimator exists
+/// The variants differ a lot in size (the ESKF keeps ~56 kB of history); only one estimator exists
 /// per vehicle and the core has no heap, so the enum is as large as the largest on purpose.
 #[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)]

@@ -5,6 +5,7 @@
 //! median cost of one simulated millisecond. Run it in release mode.
 
 use clap::Parser;
+use cyb_core::variants::EstimatorKind;
 use cyb_sitl::{FlightOptions, fly_file};
 use cyb_tools::{median, workspace_root};
 use std::path::PathBuf;
@@ -19,7 +20,7 @@ struct Args {
     /// Flights per configuration.
     #[arg(long, default_value_t = 5)]
     runs: usize,
-    /// Fail (exit 1) when the geometric+pid+truth median is below this factor.
+    /// Fail (exit 1) when the geometric+pid+truth median at 1 kHz is below this factor.
     #[arg(long)]
     min_rtf: Option<f64>,
 }
@@ -35,9 +36,12 @@ fn main() -> ExitCode {
     println!("| physics [Hz] | stack | runs | median RTF | min RTF | max RTF | µs per sim ms |");
     println!("|---:|---|---:|---:|---:|---:|---:|");
     let mut baseline = None;
-    for rate in [1000.0, 2000.0] {
+    let configs =
+        [(1000.0, EstimatorKind::Truth), (2000.0, EstimatorKind::Truth), (1000.0, EstimatorKind::Eskf)];
+    for (rate, estimator) in configs {
         let mut options = FlightOptions::default();
         options.sim.physics_rate_hz = rate;
+        options.selection.estimator = estimator;
         let mut rtf = Vec::new();
         for run in 0..args.runs.max(1) {
             options.seed = 1 + run as u64;
@@ -53,11 +57,12 @@ fn main() -> ExitCode {
         let min = rtf.iter().copied().fold(f64::INFINITY, f64::min);
         let max = rtf.iter().copied().fold(0.0, f64::max);
         println!(
-            "| {rate:.0} | geometric+pid+truth | {} | {med:.0}x | {min:.0}x | {max:.0}x | {:.1} |",
+            "| {rate:.0} | geometric+pid+{} | {} | {med:.0}x | {min:.0}x | {max:.0}x | {:.1} |",
+            estimator.name(),
             rtf.len(),
             1000.0 / med
         );
-        if rate == 1000.0 {
+        if rate == 1000.0 && estimator == EstimatorKind::Truth {
             baseline = Some(med);
         }
     }

@@ -14,7 +14,7 @@
 //!
 //! Guaranteed horizon: [`HISTORY_STEPS`] = 256 steps (256 ms at 1 kHz with no decimation). Memory:
 //! `INPUT_CAPACITY · size_of::<PredictInput>()` ≈ 264 · 40 B ≈ 10.6 kB plus
-//! `CHECKPOINT_CAPACITY · size_of::<Checkpoint>()` ≈ 34 · 1 kB ≈ 34 kB (the whole `Eskf` is ≈ 46 kB);
+//! `CHECKPOINT_CAPACITY · size_of::<Checkpoint>()` ≈ 34 · 1 kB ≈ 34 kB (the whole `Eskf`, with the measurement log, is ≈ 56 kB);
 //! storing `P` with every step instead would cost ≈ 250 kB. The price is up to `CHECKPOINT_STRIDE − 1` extra predict steps
 //! per delayed update.
 

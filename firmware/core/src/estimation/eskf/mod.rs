@@ -71,7 +71,7 @@ use nominal::NominalState;
 use propagation::{ImuAccumulator, PredictInput, predict, world_acceleration_mps2};
 use update::{UpdateFailure, fuse};
 
-/// The ESKF (module docs). About 45 kB, most of it the [`history`].
+/// The ESKF (module docs). About 56 kB, most of it the [`history`] and the measurement log.
 #[derive(Clone, Debug)]
 pub struct Eskf {
     config: EskfConfig,
