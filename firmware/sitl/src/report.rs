@@ -51,9 +51,9 @@ pub struct EstimatorReport {
     pub baro_applied_rejected: [u32; 2],
     /// Magnetometer samples fused and refused.
     pub mag_applied_rejected: [u32; 2],
-    /// Largest position 1-σ the estimator reported while armed (mean of the three axes) [m].
+    /// Largest position 1-σ the estimator reported while armed (RMS of the three axes) [m].
     pub max_position_std_m: f64,
-    /// Largest change of the position error between two comparisons 10 ms apart [m]: a jump of the
+    /// Largest change of the position error between two comparisons (every 10 physics steps) [m]: a jump of the
     /// estimate that the vehicle did not make (re-acquisition after a dropout shows here).
     pub max_error_step_m: f64,
     /// Fixes removed by the fault injector (dropout).

@@ -52,6 +52,7 @@ fn gnss_position_and_velocity_and_latency_compensation_pays() {
     let without = fly("indoor_figure8_mid", &o);
     let e = &with.estimator;
     assert!(with.completed, "{with:?}");
+    assert!(without.completed && !without.crashed, "the comparison flight must have flown: {without:?}");
     assert_eq!(e.position_source, "gnss");
     assert!(e.rms_pos_m <= 0.025, "position RMS {} m", e.rms_pos_m);
     assert!(e.rms_vel_mps <= 0.05, "velocity RMS {} m/s", e.rms_vel_mps);
@@ -94,7 +95,9 @@ fn a_two_second_dropout_grows_the_covariance_and_reacquires_without_a_jump() {
         e.max_position_std_m,
         base.estimator.max_position_std_m
     );
-    assert!(e.max_error_step_m <= 0.10, "estimate jumped {} m on re-acquisition", e.max_error_step_m);
+    // The bar is 10 cm; the filter does far better, so hold it to 5 cm.
+    assert!(e.max_error_step_m <= 0.05, "estimate jumped {} m on re-acquisition", e.max_error_step_m);
+    assert!(e.mission.rms_pos_m <= 0.01, "mission position RMS {} m with the dropout", e.mission.rms_pos_m);
 }
 
 #[test]

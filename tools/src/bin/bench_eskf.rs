@@ -2,7 +2,8 @@
 //!
 //! A filter is aligned and initialised on a still vehicle, then each operation runs in batches on
 //! fresh copies; the table gives the median over batches of the mean cost per operation, and the
-//! spread. Delayed updates include their replay (5 ms for MoCap, 50 ms for GNSS at 1 kHz IMU).
+//! spread. Delayed updates arrive at their sensor's rate (MoCap 200 Hz, 5 ms late; GNSS 10 Hz, 50 ms
+//! late) with the IMU steps between them untimed, and include their replay.
 //! Run it in release mode; the machine is shared, so read ratios rather than absolutes.
 
 use clap::Parser;
@@ -100,6 +101,24 @@ fn bench(
     (median(&per_op), min, max)
 }
 
+/// Like [`bench`] for a measurement that arrives every `period` IMU steps: the `period` IMU steps
+/// before each call run untimed, so each timed call replays what it would at that rate.
+fn bench_every(args: &Args, period: u64, mut op: impl FnMut(&mut Eskf, u64)) -> (f64, f64, f64) {
+    let k0 = converged().1;
+    // The i-th call of a batch happens after IMU steps k0 + i·period ..= k0 + (i + 1)·period − 1.
+    let newest = move |k: u64| k0 + (k - k0 + 1) * period - 1;
+    bench(
+        args,
+        |f, k| {
+            let first = k0 + (k - k0) * period;
+            for j in first..=newest(k) {
+                f.on_imu(&imu(j));
+            }
+        },
+        |f, k| op(f, newest(k)),
+    )
+}
+
 fn main() {
     let args = Args::parse();
     if cfg!(debug_assertions) {
@@ -131,16 +150,10 @@ fn main() {
             ),
         ),
         (
-            "MoCap pose, 5 ms late (with replay)",
-            bench(
-                &args,
-                |f, k| {
-                    f.on_imu(&imu(k));
-                },
-                |f, k| {
-                    f.on_odometry(&mocap(k - 5));
-                },
-            ),
+            "MoCap pose, 5 ms late at 200 Hz (with replay)",
+            bench_every(&args, 5, |f, k| {
+                f.on_odometry(&mocap(k - 5));
+            }),
         ),
         (
             "GNSS pos+vel, on time",
@@ -155,16 +168,10 @@ fn main() {
             ),
         ),
         (
-            "GNSS pos+vel, 50 ms late (with replay)",
-            bench(
-                &args,
-                |f, k| {
-                    f.on_imu(&imu(k));
-                },
-                |f, k| {
-                    f.on_odometry(&gnss(k - 50));
-                },
-            ),
+            "GNSS pos+vel, 50 ms late at 10 Hz (with replay)",
+            bench_every(&args, 100, |f, k| {
+                f.on_odometry(&gnss(k - 50));
+            }),
         ),
         (
             "barometer",

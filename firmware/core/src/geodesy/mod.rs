@@ -8,7 +8,7 @@
 //!
 //! All of it is `f64`: one ulp of an `f32` latitude is about 0.5 m on the ground, and an ECEF
 //! coordinate (~6.4·10⁶ m) in `f32` is only good to about half a metre too. Only the final local ENU
-//! position, a few kilometres at most, is narrowed to `f32` (by the
+//! position, within the adapter's 100 km limit, is narrowed to `f32` (by the
 //! [`GnssAdapter`](crate::sensors::GnssAdapter)).
 
 mod ecef;

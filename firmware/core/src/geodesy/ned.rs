@@ -2,7 +2,7 @@
 //! local ENU triad (east, north, up: the flight core's convention) at the same point.
 //!
 //! ```text
-//! [e, n, u] = [n_NED.e, n_NED.n, −n_NED.d]      (a proper rotation: an involution up to the sign of z)
+//! [e, n, u] = [n_NED.e, n_NED.n, −n_NED.d]      (a proper rotation, and its own inverse)
 //! ```
 //!
 //! This only relabels axes at one point. To express a vector measured at one point in the ENU frame of

@@ -12,7 +12,8 @@ use nalgebra::Vector3;
 /// (all scaled by `inflation` on the variance):
 ///
 /// ```text
-/// Q_vv = σ_a² Δt I     Q_pp = σ_a² Δt³/4 I     Q_pv = σ_a² Δt²/2 I
+/// Q_vv = σ_a² Δt I     Q_pp = σ_a² Δt³/4 I     Q_pv = σ_a² Δt²/2 I   (noise held over the step,
+///                                                                   as a sampled IMU delivers it)
 /// Q_θθ = σ_g² Δt I     Q_ba = σ_ba² Δt I       Q_bg = σ_bg² Δt I
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -121,6 +121,8 @@ pub struct ImuCounters {
     pub alignment_windows_rejected: u32,
     /// Times the filter went non-finite and fell back to alignment.
     pub divergence_resets: u32,
+    /// Logged measurements that the gate refused when a late measurement's replay re-applied them.
+    pub replay_refused: u32,
 }
 
 /// All counters.

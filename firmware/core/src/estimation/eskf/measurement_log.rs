@@ -2,12 +2,15 @@
 //!
 //! Rolling the filter back to a checkpoint to fuse a late measurement must not forget the
 //! measurements fused *after* that checkpoint (MoCap fixes a few ms apart, barometer and
-//! magnetometer samples). Every measurement fused while compensation is on is logged here with its
-//! sample time and replayed at its own step. A logged measurement belongs to the newest step whose
-//! time is at or before its sample time (the step it was fused at).
+//! magnetometer samples). Every measurement that changed the state while compensation is on is
+//! logged with the **step it was fused at**, and a replay re-applies it right after predicting that
+//! step. Keying by step (not by sample time) keeps a measurement stamped ahead of the IMU, fused at
+//! the current step, from being replayed at a later step a second time.
 //!
 //! Capacity [`LOG_CAPACITY`] covers the 256 ms history at 200 Hz MoCap plus 50 Hz baro and
-//! magnetometer and 10 Hz GNSS (≈ 51 + 13 + 13 + 3) with margin; the oldest entry is overwritten.
+//! magnetometer and 10 Hz GNSS (≈ 51 + 13 + 13 + 3) with margin. When the oldest entry is
+//! overwritten the log remembers its step: a replay that would have to start at or before it can no
+//! longer be exact, and is refused (the measurement counts as too old).
 
 use crate::time::TimeUs;
 use crate::types::{BaroSample, MagSample, Odometry};
@@ -37,42 +40,60 @@ impl Measurement {
     }
 }
 
+/// One logged measurement and the step it was fused at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Logged {
+    /// The predict step whose state the measurement was fused into.
+    pub step: u64,
+    /// The measurement.
+    pub measurement: Measurement,
+}
+
 /// The ring of logged measurements (module docs).
 #[derive(Clone, Debug)]
 pub struct MeasurementLog {
-    entries: [Option<Measurement>; LOG_CAPACITY],
+    entries: [Option<Logged>; LOG_CAPACITY],
     next: usize,
+    /// Newest step of an entry the ring has overwritten.
+    lost_through_step: Option<u64>,
 }
 
 impl Default for MeasurementLog {
     fn default() -> Self {
-        Self { entries: [None; LOG_CAPACITY], next: 0 }
+        Self { entries: [None; LOG_CAPACITY], next: 0, lost_through_step: None }
     }
 }
 
 impl MeasurementLog {
     /// Forgets everything.
     pub fn clear(&mut self) {
-        self.entries = [None; LOG_CAPACITY];
-        self.next = 0;
+        *self = Self::default();
     }
 
-    /// Logs `m`, overwriting the oldest entry when full.
-    pub fn push(&mut self, m: Measurement) {
+    /// Logs `measurement` as fused at `step`, overwriting the oldest entry when full.
+    pub fn push(&mut self, step: u64, measurement: Measurement) {
         if let Some(slot) = self.entries.get_mut(self.next) {
-            *slot = Some(m);
+            if let Some(old) = slot {
+                self.lost_through_step = Some(self.lost_through_step.map_or(old.step, |s| s.max(old.step)));
+            }
+            *slot = Some(Logged { step, measurement });
         }
         self.next = (self.next + 1) % LOG_CAPACITY;
     }
 
-    /// The logged measurements with `from ≤ time < until` (`until = None`: no upper bound), oldest
-    /// first, in logging order (which is arrival order for equal times).
-    pub fn in_window(&self, from: TimeUs, until: Option<TimeUs>) -> impl Iterator<Item = &Measurement> {
+    /// True when every measurement fused after step `from` is still in the log, so a replay from a
+    /// checkpoint at `from` is exact.
+    pub fn complete_after(&self, from: u64) -> bool {
+        self.lost_through_step.is_none_or(|lost| lost <= from)
+    }
+
+    /// The measurements fused at `step`, in the order they were fused.
+    pub fn at_step(&self, step: u64) -> impl Iterator<Item = &Measurement> {
         let n = LOG_CAPACITY;
-        (0..n).filter_map(move |k| self.entries.get((self.next + k) % n)?.as_ref()).filter(move |m| {
-            let t = m.time();
-            t >= from && until.is_none_or(|u| t < u)
-        })
+        (0..n)
+            .filter_map(move |k| self.entries.get((self.next + k) % n)?.as_ref())
+            .filter(move |l| l.step == step)
+            .map(|l| &l.measurement)
     }
 }
 
@@ -85,19 +106,24 @@ mod tests {
     }
 
     #[test]
-    fn window_is_half_open_and_the_ring_forgets_the_oldest() {
+    fn entries_replay_by_step_and_overflow_is_remembered() {
         let mut log = MeasurementLog::default();
-        for t in 0..(LOG_CAPACITY as u64 + 10) {
-            log.push(baro(t));
+        log.push(3, baro(100));
+        log.push(4, baro(50)); // a late sample fused at an earlier time but a later step
+        log.push(3, baro(101));
+        let mut at3 = log.at_step(3).map(|m| m.time().0);
+        assert_eq!((at3.next(), at3.next(), at3.next()), (Some(100), Some(101), None));
+        drop(at3);
+        assert_eq!(log.at_step(4).count(), 1);
+        assert!(log.complete_after(0));
+        for k in 0..LOG_CAPACITY as u64 {
+            log.push(10 + k, baro(k));
         }
-        let mut times = log.in_window(TimeUs(0), Some(TimeUs(15))).map(|m| m.time().0);
-        for want in 10..15 {
-            assert_eq!(times.next(), Some(want));
-        }
-        assert_eq!(times.next(), None);
-        drop(times);
-        assert_eq!(log.in_window(TimeUs(130), None).count(), 8);
+        // The three oldest entries (steps 3, 4, 3) were overwritten.
+        assert!(!log.complete_after(3));
+        assert!(log.complete_after(4));
+        assert_eq!(log.at_step(3).count(), 0);
         log.clear();
-        assert_eq!(log.in_window(TimeUs(0), None).count(), 0);
+        assert!(log.complete_after(0));
     }
 }

@@ -25,7 +25,8 @@
 //!
 //! `Applied`, `Rejected { nis }` (gate), `Singular` (`S` not positive definite, or a non-finite
 //! result), `NotInitialised`, `Ignored` (too old, dt fault). A non-finite measurement is
-//! `Rejected { nis: ∞ }` and counted as `non_finite`. Nothing is changed by a refused update.
+//! `Rejected { nis: ∞ }` and counted as `non_finite`. Nothing is changed by a refused update, except
+//! the barometer offset, which tracks every sample.
 //!
 //! ## Observability (static vehicle)
 //!
@@ -184,20 +185,27 @@ impl Eskf {
         }
     }
 
-    /// Re-applies the logged measurements that belong to step `s` (sample time in `[t_s, t_next)`).
-    fn reapply_logged(
-        &self,
-        s_time: TimeUs,
-        next_time: Option<TimeUs>,
-        x: &mut NominalState,
-        p: &mut Matrix15,
-    ) {
-        for m in self.measurements.in_window(s_time, next_time) {
+    /// Re-applies the measurements logged at step `s` (as live fusion did: kept when they change
+    /// the state, even if refused, like a barometer sample that only moves its offset); returns how
+    /// many the gate now refuses.
+    fn reapply_logged(&self, s: u64, x: &mut NominalState, p: &mut Matrix15) -> u32 {
+        let mut refused = 0;
+        for m in self.measurements.at_step(s) {
             let (mut xw, mut pw) = (*x, *p);
-            if self.apply(m, &mut xw, &mut pw).is_ok() {
+            let r = self.apply(m, &mut xw, &mut pw);
+            if r.is_err() {
+                refused += 1;
+            }
+            if r.is_ok() || xw != *x {
                 (*x, *p) = (xw, pw);
             }
         }
+        refused
+    }
+
+    /// The oldest measurement age the filter fuses without compensation [µs] (the history horizon).
+    fn max_uncompensated_age_us(&self) -> u64 {
+        (HISTORY_STEPS as u64) * (self.config.predict_decimation.max(1) as u64) * 1000
     }
 
     /// Fuses `m` at its sample time: at the current state when it is not older than the state, else
@@ -210,14 +218,18 @@ impl Eskf {
         let time = m.time();
         let compensate = self.config.latency_compensation;
         if !(compensate && time < self.state_time) {
+            if !compensate && self.state_time.0.saturating_sub(time.0) > self.max_uncompensated_age_us() {
+                return Fate::TooOld;
+            }
             let (mut x, mut p) = (self.nominal, self.covariance);
             let r = self.apply(&m, &mut x, &mut p);
             if r.is_ok() || x != self.nominal {
                 self.nominal = x;
                 self.covariance = p;
-                self.history.checkpoint_if_due(self.history.newest_step(), self.state_time, &x, &p);
-                if compensate && r.is_ok() {
-                    self.measurements.push(m);
+                let newest = self.history.newest_step();
+                self.history.checkpoint_if_due(newest, self.state_time, &x, &p);
+                if compensate {
+                    self.measurements.push(newest, m);
                 }
             }
             return r.into();
@@ -225,12 +237,15 @@ impl Eskf {
         let Some(c) = self.history.checkpoint_before(time).copied() else {
             return Fate::TooOld;
         };
+        if !self.measurements.complete_after(c.step) {
+            return Fate::TooOld;
+        }
         let noise = self.config.process_noise;
         let newest = self.history.newest_step();
-        let next_time = |h: &History, s: u64| if s < newest { h.input(s + 1).map(|u| u.time) } else { None };
         let (mut x, mut p, mut s) = (c.nominal, c.covariance, c.step);
-        let mut replayed = 0u32;
-        // Up to the measurement's step, re-applying what was logged on the way.
+        let (mut replayed, mut refused) = (0u32, 0u32);
+        // Up to the measurement's step. Checkpoints rewritten here get the values they had: the
+        // replay is deterministic and the measurement is not in yet.
         while s < newest {
             let Some(u) = self.history.input(s + 1).copied() else { return Fate::TooOld };
             if u.time > time {
@@ -239,7 +254,7 @@ impl Eskf {
             (x, p) = predict(&x, &p, &u, &noise);
             s += 1;
             replayed += 1;
-            self.reapply_logged(u.time, next_time(&self.history, s), &mut x, &mut p);
+            refused += self.reapply_logged(s, &mut x, &mut p);
             self.history.checkpoint_if_due(s, u.time, &x, &p);
         }
         let before = x;
@@ -247,6 +262,10 @@ impl Eskf {
         if r.is_err() && x == before {
             return r.into();
         }
+        if !x.is_finite() || !p.iter().all(|c| c.is_finite()) {
+            return Fate::Singular;
+        }
+        let step_of_m = s;
         let s_time = if s == c.step { c.time } else { self.history.input(s).map_or(c.time, |u| u.time) };
         self.history.checkpoint_if_due(s, s_time, &x, &p);
         // On to now.
@@ -255,19 +274,21 @@ impl Eskf {
             (x, p) = predict(&x, &p, &u, &noise);
             s += 1;
             replayed += 1;
-            self.reapply_logged(u.time, next_time(&self.history, s), &mut x, &mut p);
+            refused += self.reapply_logged(s, &mut x, &mut p);
             self.history.checkpoint_if_due(s, u.time, &x, &p);
         }
         let imu = &mut self.diagnostics.imu;
         imu.replayed_steps = imu.replayed_steps.saturating_add(replayed);
+        imu.replay_refused = imu.replay_refused.saturating_add(refused);
         if !x.is_finite() || !p.iter().all(|c| c.is_finite()) {
+            // The rewritten checkpoints now hold this replay; nothing in the history can be trusted.
+            imu.divergence_resets = imu.divergence_resets.saturating_add(1);
+            self.reset();
             return Fate::Singular;
         }
         self.nominal = x;
         self.covariance = p;
-        if r.is_ok() {
-            self.measurements.push(m);
-        }
+        self.measurements.push(step_of_m, m);
         r.into()
     }
 

@@ -94,8 +94,7 @@ fn converged_still_filter() -> (Eskf, Truth, Lcg) {
 
 #[test]
 fn print_size() {
-    std::println!("size_of::<Eskf>() = {} bytes", core::mem::size_of::<Eskf>());
-    assert!(core::mem::size_of::<Eskf>() < 64 * 1024);
+    assert!(core::mem::size_of::<Eskf>() < 60 * 1024, "{} bytes", core::mem::size_of::<Eskf>());
 }
 
 #[test]
@@ -158,7 +157,11 @@ fn without_attitude_fixes_horizontal_accel_bias_stays_unobservable() {
     assert!(sigma(IDX_ACCEL_BIAS + 2) < 0.01, "{d:?}");
     let (pinned, _, _) = converged_still_filter();
     let pinned_sigma = libm::sqrtf(pinned.covariance_diagonal()[IDX_ACCEL_BIAS]);
-    std::println!("σ(b_a,x): position-only {} vs pose {}", sigma(IDX_ACCEL_BIAS), pinned_sigma);
+    assert!(
+        pinned_sigma < sigma(IDX_ACCEL_BIAS) / 3.0,
+        "pose {pinned_sigma} vs position-only {}",
+        sigma(IDX_ACCEL_BIAS)
+    );
 }
 
 fn assert_close(a: &Eskf, b: &Eskf, rel: f32) {
@@ -245,6 +248,48 @@ fn replay_keeps_the_measurements_fused_after_the_checkpoint() {
     }
     assert_eq!(late.diagnostics().mocap.applied, in_order.diagnostics().mocap.applied);
     assert_close(&in_order, &late, 1e-4);
+}
+
+/// Measurements stamped ahead of the IMU (a sensor read before the IMU FIFO) and barometer and
+/// magnetometer samples between a late fix's checkpoint and now are each re-applied exactly once.
+#[test]
+fn replay_applies_early_and_mixed_measurements_exactly_once() {
+    let mut truth = Truth::still();
+    truth.accel_world_x = 1.0;
+    truth.accel_from_s = 2.0;
+    let mut rng = Lcg(9);
+    let mut base = Eskf::new(EskfConfig::default());
+    run(&mut base, &truth, &mut rng, 0, 2000, 300, true);
+    // A sharp magnetometer that disagrees with the state by 0.2° of yaw, so every heading update
+    // visibly moves the state and a lost or doubled one shows.
+    base.config.mag.heading_std_rad = 3e-3;
+    let (mut in_order, mut late) = (base.clone(), base);
+    let imu: std::vec::Vec<ImuSample> = (2000..2200).map(|k| truth.imu(k, &mut rng)).collect();
+    let fix = truth.mocap(2150, &mut rng, true);
+    let world = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.0035) * Vector3::new(0.0, 0.21, -0.43);
+    let field = in_order.attitude().0.inverse_transform_vector(&world);
+    for (i, s) in imu.iter().enumerate() {
+        for f in [&mut in_order, &mut late] {
+            f.on_imu(s);
+            if i % 20 == 3 {
+                // Stamped 3 ms after the newest IMU sample.
+                let m = MagSample { time: TimeUs(s.time.0 + 3_000), field_gauss: Vec3::from_raw(field) };
+                f.on_mag(&m);
+                f.on_baro(&BaroSample { time: s.time, altitude_m: 1.0 + 0.01 * i as f32 });
+            }
+        }
+        if s.time == fix.time {
+            in_order.on_odometry(&fix);
+        }
+        if s.time == TimeUs(fix.time.0 + 20_000) {
+            assert_eq!(late.on_odometry(&fix), UpdateOutcome::Applied);
+        }
+    }
+    assert!(late.diagnostics().imu.replayed_steps >= 20);
+    assert_eq!(late.diagnostics().mag.applied, in_order.diagnostics().mag.applied);
+    assert!(in_order.diagnostics().mag.applied >= 9, "{:?}", in_order.diagnostics().mag);
+    // The replay performs the same operations in the same order: equal to f32 rounding.
+    assert_close(&in_order, &late, 1e-6);
 }
 
 /// A 1 m outlier is refused with its NIS and leaves the state untouched.
