@@ -26,10 +26,10 @@ pub struct ProcessNoise {
     pub accel_noise_density_mps2_rthz: f32,
     /// Accelerometer bias random-walk density [m/s³/√Hz] (default 6e-3).
     pub accel_bias_walk_mps3_rthz: f32,
-    /// Tuning factor multiplying every variance of `Q` (≥ 1 makes the filter humbler). Default 1.5:
+    /// Tuning factor multiplying every variance of `Q` (≥ 1 makes the filter humbler). Default 1.3:
     /// the densities alone leave the filter over-confident in SITL (average NEES ≈ 18–21 instead of
-    /// 15 on the MoCap mid missions, mostly attitude); 1.5 puts it inside the 20-seed 95 % band
-    /// (`cyb-nees`).
+    /// 15 on the MoCap mid missions, mostly attitude); 1.3 puts the MoCap and the GNSS mid missions
+    /// inside the 20-seed 95 % band (`cyb-nees`; 1.5 left two GNSS missions just under it).
     pub inflation: f32,
 }
 
@@ -40,7 +40,7 @@ impl Default for ProcessNoise {
             gyro_bias_walk_radps2_rthz: 3.9e-5,
             accel_noise_density_mps2_rthz: 4.0e-3,
             accel_bias_walk_mps3_rthz: 6.0e-3,
-            inflation: 1.5,
+            inflation: 1.3,
         }
     }
 }
