@@ -99,27 +99,9 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
     let mut options = FlightOptions { seed: args.seed, ..FlightOptions::default() };
     let d = options.selection;
     options.selection = Selection {
-        outer: args
-            .outer
-            .as_deref()
-            .map(selection::outer)
-            .transpose()
-            .map_err(|e| e.to_string())?
-            .unwrap_or(d.outer),
-        inner: args
-            .inner
-            .as_deref()
-            .map(selection::inner)
-            .transpose()
-            .map_err(|e| e.to_string())?
-            .unwrap_or(d.inner),
-        estimator: args
-            .estimator
-            .as_deref()
-            .map(selection::estimator)
-            .transpose()
-            .map_err(|e| e.to_string())?
-            .unwrap_or(d.estimator),
+        outer: pick(args.outer.as_deref(), selection::outer, d.outer)?,
+        inner: pick(args.inner.as_deref(), selection::inner, d.inner)?,
+        estimator: pick(args.estimator.as_deref(), selection::estimator, d.estimator)?,
     };
     if let Some(rate) = args.physics_rate_hz {
         if !(rate.is_finite() && (1000.0..=100_000.0).contains(&rate)) {
@@ -182,6 +164,15 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         println!("{}", outcome.report);
     }
     Ok(())
+}
+
+/// The implementation a flag names, or `default` when the flag is absent.
+fn pick<K>(
+    name: Option<&str>,
+    resolve: fn(&str) -> Result<K, selection::SelectionError>,
+    default: K,
+) -> Result<K, String> {
+    name.map_or(Ok(default), |n| resolve(n).map_err(|e| e.to_string()))
 }
 
 /// Parses `E,N,U` into a vector of finite numbers.
