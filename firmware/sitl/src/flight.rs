@@ -275,7 +275,7 @@ pub fn fly(
     let sim_s = sim.time().as_secs_f64();
 
     // The planned path of the mission segment, sampled every millisecond.
-    let path = mission_path(plan);
+    let (path, ref_max_speed_mps) = mission_path(plan);
     let errors: Vec<f64> = estimated.iter().map(|p| path.distance_m(p)).collect();
     let errors_true: Vec<f64> = truth_positions.iter().map(|p| path.distance_m(p)).collect();
     let stats = ErrorStats::of(&errors);
@@ -321,7 +321,7 @@ pub fn fly(
         flight_time_s: armed_at.map_or(0.0, |t| sim.time().secs_since(t) as f64),
         path_length_m: path.length_m(),
         max_speed_mps,
-        ref_max_speed_mps: max_reference_speed(plan),
+        ref_max_speed_mps,
         rms_error_m: stats.rms,
         p95_error_m: stats.p95,
         max_error_m: stats.max,
@@ -385,28 +385,19 @@ fn estimator_view(stack: &FlightStack) -> Option<(StateSample, Option<Covariance
     Some((sample, covariance))
 }
 
-/// The mission segment of the plan as a polyline sampled every millisecond.
-fn mission_path(plan: &FlightPlan) -> PlannedPath {
+/// The mission segment of the plan as a polyline sampled every millisecond, and its largest
+/// planned speed [m/s], from one pass over the samples.
+fn mission_path(plan: &FlightPlan) -> (PlannedPath, f64) {
     let (t0, t1) = (plan.mission_start_s, plan.mission_end_s);
     let n = ((t1 - t0) / 1e-3).ceil().max(1.0) as usize;
+    let mut max_speed_mps: f64 = 0.0;
     let pts = (0..=n)
         .map(|i| {
-            let t = (t0 + (t1 - t0) * i as f64 / n as f64) as f32;
-            let p = plan.trajectory.evaluate(t).position_m;
+            let f = plan.trajectory.evaluate((t0 + (t1 - t0) * i as f64 / n as f64) as f32);
+            max_speed_mps = max_speed_mps.max(f.velocity_mps.norm() as f64);
+            let p = f.position_m;
             Vector3::new(p.x() as f64, p.y() as f64, p.z() as f64)
         })
         .collect();
-    PlannedPath::new(pts)
-}
-
-/// The largest planned speed in the mission segment [m/s].
-fn max_reference_speed(plan: &FlightPlan) -> f64 {
-    let (t0, t1) = (plan.mission_start_s, plan.mission_end_s);
-    let n = ((t1 - t0) / 1e-3).ceil().max(1.0) as usize;
-    (0..=n)
-        .map(|i| {
-            let t = (t0 + (t1 - t0) * i as f64 / n as f64) as f32;
-            plan.trajectory.evaluate(t).velocity_mps.norm() as f64
-        })
-        .fold(0.0, f64::max)
+    (PlannedPath::new(pts), max_speed_mps)
 }

@@ -9,8 +9,8 @@ use crate::supervisor::{ArmRefusal, FlightMode, Supervisor, SupervisorConfig};
 use crate::time::{DurationUs, TimeUs};
 use crate::trajectory::PiecewisePolynomial;
 use crate::types::{
-    BaroSample, ImuSample, MagSample, Odometry, Reference, RotorCommands, RotorFeedback, ThrustRates,
-    VehicleState, Wrench,
+    BaroSample, FlatOutput, ImuSample, MagSample, Odometry, Reference, RotorCommands, RotorFeedback,
+    ThrustRates, VehicleState, Wrench,
 };
 use crate::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind, OuterVariant};
 use crate::vehicle::VehicleParams;
@@ -86,6 +86,8 @@ pub struct FlightStack {
     allocation: QuadXAllocation,
     sampler: TimeSampler,
     trajectory: Option<PiecewisePolynomial>,
+    /// The loaded trajectory's final point (the supervisor's landing reference), computed at load.
+    trajectory_end: FlatOutput,
     supervisor: Supervisor,
     outer_period: DurationUs,
     inner_period: DurationUs,
@@ -127,6 +129,7 @@ impl FlightStack {
             allocation,
             sampler: TimeSampler::default(),
             trajectory: None,
+            trajectory_end: FlatOutput::default(),
             supervisor: Supervisor::new(config.supervisor),
             outer_period: DurationUs::from_rate_hz(config.outer_rate_hz),
             inner_period: DurationUs::from_rate_hz(config.inner_rate_hz),
@@ -150,6 +153,7 @@ impl FlightStack {
             return Err(LoadRefused::Flying);
         }
         self.trajectory = Some(trajectory.clone());
+        self.trajectory_end = trajectory.evaluate(trajectory.duration_s());
         Ok(())
     }
 
@@ -250,7 +254,7 @@ impl FlightStack {
         bump(&mut self.counters.outer_ticks);
 
         let done = self.reference.trajectory_time_s >= traj.duration_s();
-        let end = traj.evaluate(traj.duration_s());
+        let end = &self.trajectory_end;
         let on_ground = end.position_m.z() <= self.config.supervisor.landed_altitude_m;
         let height = state.position_m.z() - end.position_m.z();
         if self.supervisor.observe(now, done, on_ground, height, state.velocity_mps.norm()) {
