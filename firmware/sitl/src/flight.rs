@@ -311,7 +311,7 @@ pub fn fly(
         mission: mission.name.clone(),
         outer: sel.outer.name().to_string(),
         inner: sel.inner.name().to_string(),
-        outer_gains: gain_set_name(&options.stack.geometric_gains).to_string(),
+        outer_gains: gain_set_name(&options.stack.geometric_gains_for(options.selection.inner)).to_string(),
         indi: match stack.inner() {
             InnerVariant::Indi(c) => {
                 let st = c.status();
@@ -401,7 +401,7 @@ fn truth_sample(sim: &Simulator) -> StateSample {
 fn gain_set_name(gains: &cyb_core::control::outer::GeometricGains) -> &'static str {
     use cyb_core::control::outer::GeometricGains;
     if *gains == GeometricGains::default() {
-        "default"
+        "standard"
     } else if *gains == GeometricGains::agile() {
         "agile"
     } else {

@@ -37,7 +37,7 @@ struct FlyArgs {
     /// Outer controller (default: geometric).
     #[arg(long)]
     outer: Option<String>,
-    /// Inner controller (default: pid).
+    /// Inner controller (default: indi).
     #[arg(long)]
     inner: Option<String>,
     /// Estimator (default: eskf).
@@ -46,10 +46,11 @@ struct FlyArgs {
     /// Physics rate [Hz] (at least 1000).
     #[arg(long)]
     physics_rate_hz: Option<f64>,
-    /// Geometric controller gains: `default`, or `agile` (about 3× faster; for INDI, see
-    /// docs/control.md: better tracking, less margin on the time-optimal missions).
-    #[arg(long, value_parser = ["default", "agile"], default_value = "default")]
-    outer_gains: String,
+    /// Geometric controller gains: `agile` (about twice as fast, with the collective's motor-lag
+    /// lead; needs INDI's rate loop) or `standard` (PID's set). Default: the set matched to the
+    /// inner loop, `agile` over INDI and `standard` over PID (see docs/control.md).
+    #[arg(long, value_parser = ["standard", "agile"])]
+    outer_gains: Option<String>,
     /// Position source for the estimator (default: mocap indoors, gnss outdoors).
     #[arg(long, value_parser = ["mocap", "gnss"])]
     position_source: Option<String>,
@@ -166,9 +167,11 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
     };
     options.plant_errors = plant_flags.to_plant_errors(&options.sim.vehicle)?;
     options.eskf.latency_compensation = !args.no_latency_compensation;
-    if args.outer_gains == "agile" {
-        options.stack.geometric_gains = cyb_core::control::outer::GeometricGains::agile();
-    }
+    options.stack.geometric_gains = match args.outer_gains.as_deref() {
+        Some("agile") => Some(cyb_core::control::outer::GeometricGains::agile()),
+        Some("standard") => Some(cyb_core::control::outer::GeometricGains::default()),
+        _ => None,
+    };
     options.position_source = match args.position_source.as_deref() {
         Some("mocap") => Some(PositionSource::MoCap),
         Some("gnss") => Some(PositionSource::Gnss),

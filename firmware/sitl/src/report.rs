@@ -169,7 +169,7 @@ pub struct FlightReport {
     pub outer: String,
     /// Inner-loop implementation.
     pub inner: String,
-    /// Geometric gain set: `default`, `agile` or `custom`.
+    /// Geometric gain set: `standard`, `agile` or `custom`.
     pub outer_gains: String,
     /// INDI's counters (null with another inner loop).
     pub indi: Option<IndiReport>,

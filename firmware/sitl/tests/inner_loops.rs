@@ -14,7 +14,13 @@ fn mission(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../missions/data/{name}.toml"))
 }
 
-fn fly(name: &str, inner: InnerKind, gains: GeometricGains, plant_errors: PlantErrors) -> FlightReport {
+/// Flies `name` with `inner`; `gains: None` takes the outer gains matched to the inner loop.
+fn fly(
+    name: &str,
+    inner: InnerKind,
+    gains: Option<GeometricGains>,
+    plant_errors: PlantErrors,
+) -> FlightReport {
     let mut o = FlightOptions { plant_errors, ..FlightOptions::default() };
     o.selection.inner = inner;
     o.stack.geometric_gains = gains;
@@ -60,8 +66,8 @@ fn cases() -> [(&'static str, PlantErrors); 5] {
 #[test]
 fn on_the_same_outer_gains_indi_rejects_what_pid_integrates_slowly() {
     for (label, errors) in cases() {
-        let pid = fly("indoor_circle_mid", InnerKind::Pid, GeometricGains::default(), errors);
-        let indi = fly("indoor_circle_mid", InnerKind::Indi, GeometricGains::default(), errors);
+        let pid = fly("indoor_circle_mid", InnerKind::Pid, Some(GeometricGains::default()), errors);
+        let indi = fly("indoor_circle_mid", InnerKind::Indi, Some(GeometricGains::default()), errors);
         assert!(pid.completed, "{label}: PID must survive for the comparison: {pid:?}");
         assert!(indi.completed && !indi.crashed, "{label}: INDI must complete where PID does");
         assert!(indi.plant_errors.active && pid.plant_errors.active);
@@ -76,15 +82,16 @@ fn on_the_same_outer_gains_indi_rejects_what_pid_integrates_slowly() {
     }
 }
 
-/// The stacks as they can be tuned (INDI on the agile outer gains, PID on the default ones): the
-/// issue's bar, INDI ≤ 0.5 × PID, under each of its model errors.
+/// The stacks as shipped, each on the outer gains matched to its inner loop (INDI on the agile
+/// set, PID on the standard one): the bar, INDI ≤ 0.5 × PID, under each of its model
+/// errors. The circle is the mid mission where the ratio is tightest.
 #[test]
-fn indi_on_agile_gains_halves_pid_s_error_under_every_model_error() {
+fn indi_as_shipped_halves_pid_s_error_under_every_model_error() {
     for (label, errors) in cases() {
-        let pid = fly("indoor_circle_mid", InnerKind::Pid, GeometricGains::default(), errors);
-        let indi = fly("indoor_circle_mid", InnerKind::Indi, GeometricGains::agile(), errors);
+        let pid = fly("indoor_circle_mid", InnerKind::Pid, None, errors);
+        let indi = fly("indoor_circle_mid", InnerKind::Indi, None, errors);
         assert!(pid.completed && indi.completed && !indi.crashed, "{label}");
-        assert_eq!(indi.outer_gains, "agile");
+        assert_eq!((indi.outer_gains.as_str(), pid.outer_gains.as_str()), ("agile", "standard"));
         assert!(
             indi.rms_error_m <= 0.5 * pid.rms_error_m,
             "{label}: INDI {:.2} cm vs PID {:.2} cm",

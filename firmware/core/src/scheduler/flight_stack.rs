@@ -27,8 +27,9 @@ pub struct StackConfig {
     pub estimate_timeout_s: f32,
     /// Supervisor thresholds.
     pub supervisor: SupervisorConfig,
-    /// Gains of the geometric controller, as the outer loop and as the fallback.
-    pub geometric_gains: GeometricGains,
+    /// Gains of the geometric controller, as the outer loop and as the fallback; `None` takes the
+    /// set matched to the inner loop ([`GeometricGains::matched_to`]).
+    pub geometric_gains: Option<GeometricGains>,
 }
 
 impl Default for StackConfig {
@@ -38,8 +39,16 @@ impl Default for StackConfig {
             inner_rate_hz: 1000.0,
             estimate_timeout_s: 0.1,
             supervisor: SupervisorConfig::default(),
-            geometric_gains: GeometricGains::default(),
+            geometric_gains: None,
         }
+    }
+}
+
+impl StackConfig {
+    /// The geometric gains a stack with `inner` flies on: the configured set, or the one matched
+    /// to the inner loop.
+    pub fn geometric_gains_for(&self, inner: InnerKind) -> GeometricGains {
+        self.geometric_gains.unwrap_or_else(|| GeometricGains::matched_to(inner))
     }
 }
 
@@ -117,7 +126,8 @@ impl FlightStack {
         config: StackConfig,
         selection: Selection,
     ) -> Result<Self, StackError> {
-        let outer = OuterVariant::with_gains(selection.outer, &vehicle, config.geometric_gains)
+        let gains = config.geometric_gains_for(selection.inner);
+        let outer = OuterVariant::with_gains(selection.outer, &vehicle, gains)
             .ok_or(StackError::NotCompiled(selection.outer.name()))?;
         let inner = InnerVariant::new(selection.inner, &vehicle, config.inner_rate_hz).ok_or_else(|| {
             if selection.inner.is_compiled() {
@@ -131,7 +141,7 @@ impl FlightStack {
         let allocation =
             WlsAllocation::new(&vehicle, WlsConfig::default()).map_err(StackError::Allocation)?;
         // The geometric controller is the safe fallback whenever it is compiled in.
-        let fallback = OuterVariant::with_gains(OuterKind::Geometric, &vehicle, config.geometric_gains);
+        let fallback = OuterVariant::with_gains(OuterKind::Geometric, &vehicle, gains);
         Ok(Self {
             vehicle,
             config,

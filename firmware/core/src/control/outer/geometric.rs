@@ -8,7 +8,9 @@
 //!    where `a_drag` is the vehicle's modelled rotor and body drag (so the feed-forward cancels it);
 //!    the tilt of `f_des` is limited to [`GeometricGains::max_tilt_rad`] (π by default: Split-S
 //!    manoeuvres fly inverted);
-//! 2. collective thrust `T = m f_des · z_b` (projected on the current body z axis);
+//! 2. collective thrust `T = m (f_des · z_b + c τ_m j_ref · f̂_ff)`: projected on the current body
+//!    z axis, plus the motor-lag lead [`GeometricGains::thrust_lag_compensation`] (`c`, off in the
+//!    standard gains), where `f_ff = a_ref + g e_z` and `τ_m` is the motor time constant;
 //! 3. desired attitude `R_des` from `z_des = f_des/‖f_des‖` and the reference yaw (tilt_yaw map);
 //! 4. body rates `ω = ω_ff + 2 K_R ⊙ sign(q_e,w) q_e,xyz` with the attitude error
 //!    `q_e = q⁻¹ ⊗ q_des` (body frame), and `ω_ff` the flatness rates rotated into the current body.
@@ -123,7 +125,14 @@ impl OuterController for GeometricController {
 
         let z_b = state.attitude.thrust_axis_world();
         let max_t = self.vehicle.max_collective_thrust_n();
-        let thrust_n = (self.vehicle.mass_kg * f_des.dot(&z_b)).clamp(0.0, max_t);
+        // d‖f_ff‖/dt = j_ref · f̂_ff: the feed-forward collective's rate, led by the motor lag.
+        let lead_mps2 = match f_ff.try_normalize(1e-3) {
+            Some(f_hat) => {
+                g.thrust_lag_compensation * self.vehicle.motor.time_constant_s * r.jerk_mps3.dot(&f_hat)
+            }
+            None => 0.0,
+        };
+        let thrust_n = (self.vehicle.mass_kg * (f_des.dot(&z_b) + lead_mps2)).clamp(0.0, max_t);
 
         let z_des = f_des.try_normalize(1e-3).ok_or(ControlFault::NonFiniteOutput)?;
         let q_des = attitude_from_thrust_axis(&z_des, r.yaw_rad).ok_or(ControlFault::NonFiniteOutput)?;
@@ -192,6 +201,28 @@ mod tests {
         let out = c.update(&s, &r).unwrap();
         assert!(out.body_rate_radps.y() < -0.1, "{:?}", out.body_rate_radps);
         assert!(out.body_rate_radps.x().abs() < 1e-4);
+    }
+
+    #[test]
+    fn lag_compensation_leads_the_collective_by_the_motor_time_constant() {
+        // At hover with an upward jerk of 10 m/s³ the feed-forward collective grows at m·10 N/s;
+        // the lead adds m·τ_m·10 N, and nothing when it is off.
+        let vehicle = VehicleParams::reference();
+        let mut flat = FlatOutput::hover(Vec3::new(0.0, 0.0, 1.0), 0.0);
+        flat.jerk_mps3 = Vec3::new(0.0, 0.0, 10.0);
+        let r = Reference { flat, ..Reference::default() };
+        let off = GeometricController::new(vehicle, GeometricGains::default()).update(&hover_state(), &r);
+        let gains = GeometricGains { thrust_lag_compensation: 1.0, ..GeometricGains::default() };
+        let on = GeometricController::new(vehicle, gains).update(&hover_state(), &r);
+        let lead = on.unwrap().collective_thrust_n - off.unwrap().collective_thrust_n;
+        assert_relative_eq!(lead, vehicle.mass_kg * vehicle.motor.time_constant_s * 10.0, epsilon = 1e-4);
+    }
+
+    #[test]
+    fn matched_gains_follow_the_inner_loop() {
+        use crate::variants::InnerKind;
+        assert_eq!(GeometricGains::matched_to(InnerKind::Indi), GeometricGains::agile());
+        assert_eq!(GeometricGains::matched_to(InnerKind::Pid), GeometricGains::default());
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Gains and limits of the geometric controller (always compiled: the stack's configuration
 //! carries them, whichever outer loop is built in).
 
+use crate::variants::InnerKind;
 use nalgebra::Vector3;
 
 /// Gains and limits of the geometric controller. All are run-time parameters.
@@ -20,27 +21,48 @@ pub struct GeometricGains {
     pub max_tilt_rad: f32,
     /// Scale of the rotor/body drag feed-forward (1 = the vehicle model, 0 = off).
     pub drag_compensation: f32,
+    /// Scale of the collective's motor-lag lead (1 = the vehicle's motor time constant, 0 = off).
+    ///
+    /// Each rotor's speed follows its command through a first-order lag `τ_m`, and so, to first
+    /// order, does its thrust (`T ∝ ω²`): the collective arrives `τ_m` late. The lead adds
+    /// `m c τ_m (j_ref · f̂_ff)`, the reference's rate of change of the feed-forward collective
+    /// `m‖a_ref + g e_z‖` times `c τ_m`, so `T_cmd ≈ T_ff(t + c τ_m)`. Over INDI it halves the mid
+    /// missions' error; over PID on the standard gains it halves it too but crashes the
+    /// time-optimal slalom, so the standard set keeps it off (see `docs/control.md`).
+    pub thrust_lag_compensation: f32,
 }
 
 impl GeometricGains {
-    /// Faster gains for an inner loop that tracks rates fast (INDI: 90 % of a 3 rad/s roll step
-    /// in 31 ms in SITL, against PID's 73 ms): position 40, velocity 12, attitude 40/40/8, about 3×
-    /// the default. Opt-in (`cyb-sitl fly --outer-gains agile`): over INDI they cut the mid
-    /// missions' RMS tracking error 2–3×, but crash the time-optimal slalom on 5 of 6 seeds, which
-    /// the default gains complete; over PID already 30/10/30 did not finish the circle and slalom
-    /// mid missions. See `docs/control.md`.
+    /// Faster gains for an inner loop that tracks rates fast, the set INDI flies on by default
+    /// (INDI: 90 % of a 3 rad/s roll step in 31 ms in SITL, against PID's 73 ms): position 30,
+    /// velocity 9, attitude 30/30/6, about twice the standard set, with the collective's motor-lag
+    /// lead on ([`GeometricGains::thrust_lag_compensation`] = 1). PID cannot carry them: its rate
+    /// loop is too slow, and over it 30/10/30 already oscillates on the mid missions (2.4–3.9 cm
+    /// RMS against 0.4–0.6 cm at 25/9/25). The position and velocity gains were picked on the
+    /// time-optimal slalom, the mission most sensitive to them (12 seeds flown, see
+    /// `docs/control.md`). `cyb-sitl fly --outer-gains agile`.
     pub fn agile() -> Self {
         Self {
-            kp_per_s2: Vector3::new(40.0, 40.0, 40.0),
-            kv_per_s: Vector3::new(12.0, 12.0, 12.0),
-            k_att_per_s: Vector3::new(40.0, 40.0, 8.0),
+            kp_per_s2: Vector3::new(30.0, 30.0, 30.0),
+            kv_per_s: Vector3::new(9.0, 9.0, 9.0),
+            k_att_per_s: Vector3::new(30.0, 30.0, 6.0),
+            thrust_lag_compensation: 1.0,
             ..Self::default()
+        }
+    }
+
+    /// The set matched to an inner loop: [`GeometricGains::agile`] over INDI, the standard
+    /// [`GeometricGains::default`] over PID (and any other inner loop).
+    pub fn matched_to(inner: InnerKind) -> Self {
+        match inner {
+            InnerKind::Indi => Self::agile(),
+            _ => Self::default(),
         }
     }
 }
 
 impl Default for GeometricGains {
-    /// The default gains (PID and INDI alike).
+    /// The standard gains: PID's set, and a gentler one for INDI (`--outer-gains standard`).
     fn default() -> Self {
         Self {
             kp_per_s2: Vector3::new(14.0, 14.0, 18.0),
@@ -50,6 +72,7 @@ impl Default for GeometricGains {
             k_att_per_s: Vector3::new(14.0, 14.0, 5.0),
             max_tilt_rad: core::f32::consts::PI,
             drag_compensation: 1.0,
+            thrust_lag_compensation: 0.0,
         }
     }
 }
