@@ -246,13 +246,14 @@ pub fn fly(
         // Estimate and truth are both taken at `now`, before the physics step.
         let est = stack.state();
         let true_position_m = sim.truth_f64().position_m;
+        let truth_now = truth_sample(&sim);
         // Estimation error every 10 physics steps while armed.
         if armed_at.is_some()
             && step.is_multiple_of(10)
             && let Some((estimate, covariance)) = estimator_view(&stack)
         {
-            let truth = truth_sample(&sim);
-            est_errors.add(&truth, &estimate, covariance.as_ref());
+            let truth = &truth_now;
+            est_errors.add(truth, &estimate, covariance.as_ref());
             let t_plan = armed_at.map_or(0.0, |t| now.secs_since(t) as f64);
             let segment = if t_plan < mission_window.0 {
                 &mut est_errors_before
@@ -261,7 +262,7 @@ pub fn fly(
             } else {
                 &mut est_errors_after
             };
-            segment.add(&truth, &estimate, covariance.as_ref());
+            segment.add(truth, &estimate, covariance.as_ref());
         }
         step += 1;
         sim.step(&commands);
@@ -286,7 +287,7 @@ pub fn fly(
                 true_position_m,
                 estimated_position_m: e,
                 throttle,
-                truth: truth_sample(&sim),
+                truth: truth_now,
                 estimate: estimator_view(&stack).map(|(s, _)| s),
             });
         }
