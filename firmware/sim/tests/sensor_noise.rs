@@ -7,7 +7,11 @@ use cyb_sim::{SensorEvent, SensorEvents, SimConfig, Simulator};
 
 /// IMU samples of a vehicle resting on the floor for `n` samples: (gyro, accel) per axis as f64.
 fn resting_imu(imu: ImuConfig, n: usize) -> Vec<([f64; 3], [f64; 3])> {
-    let mut cfg = SimConfig::default();
+    resting_imu_seeded(imu, n, SimConfig::default().seed)
+}
+
+fn resting_imu_seeded(imu: ImuConfig, n: usize, seed: u64) -> Vec<([f64; 3], [f64; 3])> {
+    let mut cfg = SimConfig { seed, ..SimConfig::default() };
     cfg.sensors.imu = imu;
     let mut sim = Simulator::new(cfg).unwrap();
     let mut events = SensorEvents::new();
@@ -36,7 +40,8 @@ fn white_std(x: &[f64]) -> f64 {
 
 #[test]
 fn imu_white_noise_matches_density_times_root_rate() {
-    let cfg = ImuConfig::default();
+    // Without the turn-on bias, so the resting mean is gravity alone.
+    let cfg = ImuConfig { accel_initial_bias_std_mps2: 0.0, ..ImuConfig::default() };
     let samples = resting_imu(cfg, 20_000);
     let rate = cfg.timing.rate_hz;
     let gyro_expected = cfg.gyro_noise_density_radps_rthz * rate.sqrt();
@@ -51,6 +56,28 @@ fn imu_white_noise_matches_density_times_root_rate() {
     // At rest the accelerometer's mean is +g on body z.
     let mean_az = samples.iter().map(|s| s.1[2]).sum::<f64>() / samples.len() as f64;
     assert!((mean_az - 9.81).abs() < 0.05, "mean accel z {mean_az}");
+}
+
+/// The accelerometer's turn-on bias is drawn per seed with the configured σ (0.05 m/s² by default):
+/// the resting mean minus gravity, over 40 seeds and three axes.
+#[test]
+fn accel_turn_on_bias_is_drawn_per_seed_with_its_sigma() {
+    let cfg = ImuConfig::default();
+    let mut offsets = Vec::new();
+    for seed in 0..40u64 {
+        let samples = resting_imu_seeded(cfg, 1000, seed);
+        for axis in 0..3 {
+            let mean = samples.iter().map(|s| s.1[axis]).sum::<f64>() / samples.len() as f64;
+            offsets.push(mean - if axis == 2 { 9.81 } else { 0.0 });
+        }
+    }
+    let mean = offsets.iter().sum::<f64>() / offsets.len() as f64;
+    let std =
+        (offsets.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (offsets.len() - 1) as f64).sqrt();
+    let expected = cfg.accel_initial_bias_std_mps2;
+    assert!(expected > 0.0);
+    assert!((std / expected - 1.0).abs() < 0.25, "turn-on bias σ {std} vs {expected}");
+    assert!(mean.abs() < 0.03, "mean offset {mean}");
 }
 
 #[test]

@@ -33,7 +33,8 @@ pub struct ImuConfig {
     pub accel_noise_density_mps2_rthz: f64,
     /// Accelerometer bias random walk `K_a` [m/s³/√Hz].
     pub accel_bias_walk_mps3_rthz: f64,
-    /// 1-σ of the accelerometer turn-on bias per axis [m/s²].
+    /// 1-σ of the accelerometer turn-on bias per axis [m/s²] (default 0.05: a calibrated MEMS
+    /// accelerometer's residual, the ESKF's prior).
     pub accel_initial_bias_std_mps2: f64,
 }
 
@@ -46,7 +47,7 @@ impl Default for ImuConfig {
             gyro_initial_bias_std_radps: 0.0,
             accel_noise_density_mps2_rthz: 4.0e-3,
             accel_bias_walk_mps3_rthz: 6.0e-3,
-            accel_initial_bias_std_mps2: 0.0,
+            accel_initial_bias_std_mps2: 0.05,
         }
     }
 }

@@ -26,10 +26,11 @@ pub struct ProcessNoise {
     pub accel_noise_density_mps2_rthz: f32,
     /// Accelerometer bias random-walk density [m/s³/√Hz] (default 6e-3).
     pub accel_bias_walk_mps3_rthz: f32,
-    /// Tuning factor multiplying every variance of `Q` (≥ 1 makes the filter humbler). Default 1.3:
-    /// the densities alone leave the filter over-confident in SITL (average NEES ≈ 18–21 instead of
-    /// 15 on the MoCap mid missions, mostly attitude); 1.3 puts the MoCap and the GNSS mid missions
-    /// inside the 20-seed 95 % band (`cyb-nees`; 1.5 left two GNSS missions just under it).
+    /// Tuning factor multiplying every variance of `Q` (≥ 1 makes the filter humbler). Default 1.4:
+    /// the densities alone leave the filter over-confident on the MoCap mid missions in SITL
+    /// (average NEES 18–21 instead of 15, mostly attitude and velocity) while the GNSS ones sit in
+    /// the band; 1.4 puts all eight inside the 20-seed 95 % band (`cyb-nees`; 1.3 left the MoCap
+    /// circle at 17.7, above it).
     pub inflation: f32,
 }
 
@@ -40,7 +41,7 @@ impl Default for ProcessNoise {
             gyro_bias_walk_radps2_rthz: 3.9e-5,
             accel_noise_density_mps2_rthz: 4.0e-3,
             accel_bias_walk_mps3_rthz: 6.0e-3,
-            inflation: 1.3,
+            inflation: 1.4,
         }
     }
 }
@@ -73,15 +74,23 @@ pub struct InitialUncertainty {
     pub position_std_m: f32,
     /// Velocity per axis [m/s] (default 0.5), when the fix has no velocity.
     pub velocity_std_mps: f32,
-    /// Roll and pitch, world axes [rad] (default 0.05).
+    /// Roll and pitch, world axes, when MoCap gives the attitude [rad] (default 0.05).
     pub tilt_std_rad: f32,
+    /// Roll and pitch from the static alignment beyond what the accelerometer bias explains
+    /// (averaged sensor noise, a vehicle not quite still), world axes [rad] (default 0.005; the
+    /// simulator's accelerometer noise averages to about 0.001 rad over a 0.2 s window). The bias's
+    /// share is carried as a correlation, see the `init` module.
+    pub alignment_tilt_std_rad: f32,
     /// Yaw when it comes from MoCap or the magnetometer [rad] (default 0.1).
     pub yaw_std_rad: f32,
     /// Yaw when nothing measures it (set to 0) [rad] (default 1.0).
     pub yaw_unknown_std_rad: f32,
-    /// Accelerometer bias per axis [m/s²] (default 0.2).
+    /// Accelerometer bias per axis [m/s²] (default 0.05: a calibrated accelerometer's residual; raise
+    /// it for an uncalibrated one). At rest it bounds how well a GNSS start knows its tilt (σ_b/g,
+    /// 0.3° here), see the `init` module.
     pub accel_bias_std_mps2: f32,
-    /// Gyro bias per axis, after alignment removed the mean rate [rad/s] (default 0.005).
+    /// Gyro bias per axis, after alignment removed the mean rate [rad/s] (default 0.001: the
+    /// simulator's gyro noise density 3.4e-4 rad/s/√Hz averaged over the 0.2 s window is 7.6e-4).
     pub gyro_bias_std_radps: f32,
 }
 
@@ -91,10 +100,11 @@ impl Default for InitialUncertainty {
             position_std_m: 0.1,
             velocity_std_mps: 0.5,
             tilt_std_rad: 0.05,
+            alignment_tilt_std_rad: 0.005,
             yaw_std_rad: 0.1,
             yaw_unknown_std_rad: 1.0,
-            accel_bias_std_mps2: 0.2,
-            gyro_bias_std_radps: 0.005,
+            accel_bias_std_mps2: 0.05,
+            gyro_bias_std_radps: 0.001,
         }
     }
 }
@@ -159,7 +169,7 @@ impl Default for MagConfig {
     fn default() -> Self {
         Self {
             field_world_gauss: Vector3::new(0.0, 0.21, -0.43),
-            heading_std_rad: 0.03,
+            heading_std_rad: 0.024,
             max_tilt_rad: 0.35,
             min_horizontal_gauss: 0.05,
             init_max_age_s: 1.0,

@@ -14,8 +14,25 @@
 //! **First fix.** MoCap with attitude sets `q` (yaw included). Otherwise (GNSS, or MoCap without
 //! attitude) `q = Rz(ψ) ⊗ q_tilt`, with `ψ` from a recent magnetometer sample, else `ψ = 0` with the
 //! large `yaw_unknown_std_rad`. `p` from the fix, `v` from GNSS velocity when present, else 0.
-//! `P₀` is diagonal in world axes for the attitude (tilt, tilt, yaw) and rotated into the body-axis
-//! error: `P_θθ = Rᵀ diag(σ_t², σ_t², σ_ψ²) R`. The accelerometer bias starts at zero.
+//! The accelerometer bias starts at zero.
+//!
+//! **Initial covariance.** Diagonal for position, velocity and the biases. The attitude block is
+//! diagonal in world axes (tilt, tilt, yaw), rotated into the body-axis error:
+//! `P_θθ = Rᵀ diag(σ_t², σ_t², σ_ψ²) R`, with `σ_t` = `tilt_std_rad` when MoCap gave the attitude.
+//!
+//! When the alignment levelled the vehicle it also took the accelerometer bias `b` for gravity: it
+//! found the attitude whose gravity reaction `f̂ = R̂ᵀ g e_z` points along `f̄ = Rᵀ g e_z + b`. With
+//! `R = R̂ (I + [δθ]×)`, `Rᵀ g e_z = f̂ − δθ × f̂`, so `δθ × f̂ = b⊥` and
+//!
+//! ```text
+//! δθ = A b + n,   A = [f̂]× / g² = [R̂ᵀ e_z]× / g
+//! ```
+//!
+//! with `n` what the bias does not explain (`σ_t` = `alignment_tilt_std_rad`). So
+//! `P_θθ += σ_b² A Aᵀ` and `P_θb = σ_b² A`: at rest such a tilt error and its bias cancel in
+//! everything the filter predicts, and only a change of the specific force separates them. How well
+//! a GNSS start knows its tilt before the mission's accelerations is therefore bounded by the bias
+//! prior, `σ_b/g`.
 
 use super::config::{AlignmentConfig, EskfConfig};
 use super::mag::yaw_from_field;
@@ -127,6 +144,7 @@ pub fn initial_state(
     let mag_yaw = mag
         .filter(|m| m.field_gauss.is_finite() && now.secs_since(m.time) <= cfg.mag.init_max_age_s)
         .and_then(|m| yaw_from_field(&aligned.tilt, &m.field_gauss.into_raw(), &cfg.mag));
+    let from_alignment = mocap_attitude.is_none();
     let (attitude, yaw_std) = match (mocap_attitude, mag_yaw) {
         (Some(q), _) => (q, init.yaw_std_rad),
         (None, Some(yaw)) => {
@@ -162,13 +180,20 @@ pub fn initial_state(
     set(&mut p, IDX_VELOCITY, vel_std);
     set(&mut p, IDX_ACCEL_BIAS, init.accel_bias_std_mps2);
     set(&mut p, IDX_GYRO_BIAS, init.gyro_bias_std_radps);
-    let world = Matrix3::from_diagonal(&Vector3::new(
-        init.tilt_std_rad * init.tilt_std_rad,
-        init.tilt_std_rad * init.tilt_std_rad,
-        yaw_std * yaw_std,
-    ));
+    let tilt_std = if from_alignment { init.alignment_tilt_std_rad } else { init.tilt_std_rad };
+    let world =
+        Matrix3::from_diagonal(&Vector3::new(tilt_std * tilt_std, tilt_std * tilt_std, yaw_std * yaw_std));
     let r = attitude.to_rotation_matrix().into_inner();
-    p.fixed_view_mut::<3, 3>(IDX_ATTITUDE, IDX_ATTITUDE).copy_from(&(r.transpose() * world * r));
+    let mut p_att = r.transpose() * world * r;
+    if from_alignment {
+        let var_b = init.accel_bias_std_mps2 * init.accel_bias_std_mps2;
+        let a = attitude.inverse_transform_vector(&Vector3::z()).cross_matrix() / GRAVITY_MPS2;
+        p_att += a * a.transpose() * var_b;
+        let cross = a * var_b;
+        p.fixed_view_mut::<3, 3>(IDX_ATTITUDE, IDX_ACCEL_BIAS).copy_from(&cross);
+        p.fixed_view_mut::<3, 3>(IDX_ACCEL_BIAS, IDX_ATTITUDE).copy_from(&cross.transpose());
+    }
+    p.fixed_view_mut::<3, 3>(IDX_ATTITUDE, IDX_ATTITUDE).copy_from(&p_att);
     (x, p)
 }
 
