@@ -6,7 +6,7 @@ use cyb_core::frames::{Attitude, Body, Vec3};
 use cyb_core::graph::InnerInputs;
 use cyb_core::time::TimeUs;
 use cyb_core::types::{
-    ImuSample, MAX_ROTORS, RotorCommands, RotorFeedback, ThrustRates, VehicleState, Wrench,
+    ImuBias, ImuSample, MAX_ROTORS, RotorCommands, RotorFeedback, ThrustRates, VehicleState, Wrench,
 };
 use cyb_core::vehicle::{GRAVITY_MPS2, VehicleParams};
 use libm::{cosf, sinf};
@@ -64,6 +64,7 @@ pub fn flight(v: &VehicleParams, k: u64) -> Tick {
                 gyro_radps,
                 accel_mps2: Vec3::new(0.0, 0.0, GRAVITY_MPS2 + 0.3 * sinf(TAU * 0.7 * t_s)),
             },
+            imu_bias: ImuBias::default(),
             rotor_feedback: Some(RotorFeedback { time, speed_radps }),
             last_commands: RotorCommands { time: TimeUs(k.saturating_sub(1) * 1000), throttle, armed: true },
             on_ground: false,

@@ -1,7 +1,9 @@
 //! Outer and inner controller contracts.
 
 use super::allocation::SpinUp;
-use crate::types::{ImuSample, Reference, RotorCommands, RotorFeedback, ThrustRates, VehicleState, Wrench};
+use crate::types::{
+    ImuBias, ImuSample, Reference, RotorCommands, RotorFeedback, ThrustRates, VehicleState, Wrench,
+};
 
 /// Why a controller produced no command. The scheduler counts each and falls back to a safe variant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -29,6 +31,9 @@ pub trait OuterController {
 pub struct InnerInputs {
     /// The newest IMU sample (raw gyro and specific force).
     pub imu: ImuSample,
+    /// The estimator's IMU biases (zero when it estimates none): incremental laws measure with
+    /// `imu − imu_bias`, the rate and specific force the estimate believes in.
+    pub imu_bias: ImuBias,
     /// The newest rotor-speed feedback, if the ESCs report it.
     pub rotor_feedback: Option<RotorFeedback>,
     /// The rotor commands sent on the previous tick.

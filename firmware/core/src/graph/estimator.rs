@@ -1,6 +1,6 @@
 //! The estimator contract.
 
-use crate::types::{BaroSample, ImuSample, MagSample, Odometry, VehicleState};
+use crate::types::{BaroSample, ImuBias, ImuSample, MagSample, Odometry, VehicleState};
 
 /// What happened to one measurement. Every update returns one; the scheduler counts them.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,6 +36,11 @@ pub trait Estimator {
     }
     /// The current estimate, or `None` before initialisation.
     fn state(&self) -> Option<VehicleState>;
+    /// The IMU biases the estimate was corrected with, or `None` when this estimator does not
+    /// estimate them (the default) or has no estimate yet.
+    fn imu_bias(&self) -> Option<ImuBias> {
+        None
+    }
     /// True when the estimate is good enough to fly on.
     fn healthy(&self) -> bool {
         self.state().is_some()

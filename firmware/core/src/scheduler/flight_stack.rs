@@ -314,6 +314,7 @@ impl FlightStack {
         bump(&mut self.counters.inner_ticks);
         let inputs = InnerInputs {
             imu: self.imu,
+            imu_bias: self.estimator.as_dyn().imu_bias().unwrap_or_default(),
             rotor_feedback: self.rotor_feedback,
             last_commands: self.commands,
             // Resting, not passing low: within the landed altitude of the floor and slower than

@@ -15,6 +15,16 @@ pub struct ImuSample {
     pub accel_mps2: Vec3<Body>,
 }
 
+/// The estimator's IMU biases, body axes: subtracted from a raw sample they give the rate and
+/// specific force the estimate believes in.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ImuBias {
+    /// Gyro bias [rad/s].
+    pub gyro_radps: Vec3<Body>,
+    /// Accelerometer bias [m/s²].
+    pub accel_mps2: Vec3<Body>,
+}
+
 /// One barometer sample.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct BaroSample {

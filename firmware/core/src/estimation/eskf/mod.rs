@@ -64,7 +64,7 @@ pub use nominal::{
 
 use crate::graph::{Estimator, UpdateOutcome};
 use crate::time::TimeUs;
-use crate::types::{BaroSample, ImuSample, MagSample, Odometry, OdometrySource, VehicleState};
+use crate::types::{BaroSample, ImuBias, ImuSample, MagSample, Odometry, OdometrySource, VehicleState};
 use history::History;
 use init::Alignment;
 use measurement_log::{Measurement, MeasurementLog};
@@ -410,6 +410,11 @@ impl Estimator for Eskf {
                 &imu.accel_mps2.into_raw(),
             )),
         })
+    }
+
+    fn imu_bias(&self) -> Option<ImuBias> {
+        self.running
+            .then(|| ImuBias { gyro_radps: self.gyro_bias_radps(), accel_mps2: self.accel_bias_mps2() })
     }
 
     fn healthy(&self) -> bool {

@@ -4,8 +4,9 @@
 //! the present angular acceleration into the commanded one; everything it does not model (mass,
 //! centre of gravity, a weak rotor, a disturbance torque) is already in the measurement.
 //!
-//! **Signals.** Each tick takes the raw gyro `ω_g`, the raw specific force along body z `f_z`, and
-//! the rotor speeds `ω_r,i` (eRPM feedback, or the motor model when it is stale; see
+//! **Signals.** Each tick takes the gyro `ω_g` and the specific force along body z `f_z`, both less
+//! the estimator's IMU biases (an accelerometer bias would otherwise pass straight into the thrust
+//! increment as `m b_z`), and the rotor speeds `ω_r,i` (eRPM feedback, or the motor model when it is stale; see
 //! [`RotorSpeeds`]). All of them pass through one sync filter `H` (second-order Butterworth, the
 //! same instance for every channel), so they carry the same delay. With `y[k] = H(x)[k]`:
 //!
@@ -229,6 +230,8 @@ impl InnerController for IndiController {
             && state.body_rate_radps.is_finite()
             && imu.gyro_radps.is_finite()
             && imu.accel_mps2.is_finite()
+            && inputs.imu_bias.gyro_radps.is_finite()
+            && inputs.imu_bias.accel_mps2.is_finite()
             && dt_s.is_finite()
             && dt_s > 0.0;
         if !finite {
@@ -254,8 +257,9 @@ impl InnerController for IndiController {
         self.status.model_ticks = self.rotors.model_ticks();
 
         let mut x = [0.0; CHANNELS];
-        x[GYRO..GYRO + 3].copy_from_slice(imu.gyro_radps.raw().as_slice());
-        x[ACCEL_Z] = imu.accel_mps2.z();
+        let bias = &inputs.imu_bias;
+        x[GYRO..GYRO + 3].copy_from_slice((imu.gyro_radps - bias.gyro_radps).raw().as_slice());
+        x[ACCEL_Z] = imu.accel_mps2.z() - bias.accel_mps2.z();
         x[ROTORS..].copy_from_slice(&speeds);
         self.filter.update(&x);
         let y = *self.filter.output();

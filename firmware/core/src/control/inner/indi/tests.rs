@@ -1,6 +1,6 @@
 use super::*;
 use crate::time::TimeUs;
-use crate::types::{ImuSample, RotorCommands, RotorFeedback};
+use crate::types::{ImuBias, ImuSample, RotorCommands, RotorFeedback};
 use core::f32::consts::PI;
 
 fn vehicle() -> VehicleParams {
@@ -18,6 +18,7 @@ fn inputs(t_us: u64, gyro: Vector3<f32>, accel_z: f32, speeds: [f32; MAX_ROTORS]
             gyro_radps: Vec3::from_raw(gyro),
             accel_mps2: Vec3::new(0.0, 0.0, accel_z),
         },
+        imu_bias: ImuBias::default(),
         rotor_feedback: Some(RotorFeedback { time: TimeUs(t_us), speed_radps: speeds }),
         last_commands: RotorCommands::default(),
         on_ground: false,
@@ -85,6 +86,40 @@ fn thrust_correction_recovers_an_unknown_payload() {
 
 /// A measured angular acceleration that the rotors do not explain (a disturbance) is cancelled:
 /// the torque asked for is the modelled torque minus `J·α_f`.
+/// The estimator's IMU biases are taken out before the increment: a biased accelerometer and gyro,
+/// with their biases passed in, ask for the same wrench as unbiased ones; without them the
+/// accelerometer bias reads as missing thrust.
+#[test]
+fn imu_biases_are_removed_before_the_increment() {
+    let v = vehicle();
+    let w = hover_speed(&v);
+    let bias = ImuBias { gyro_radps: Vec3::new(0.01, -0.02, 0.005), accel_mps2: Vec3::new(0.0, 0.0, 0.3) };
+    let run = |biased: bool, told: bool| {
+        let mut c = IndiController::new(&v, IndiConfig::default()).unwrap();
+        let mut out = InnerOutput::default();
+        for k in 0..300 {
+            let mut i = inputs(k * 1000, Vector3::zeros(), GRAVITY_MPS2, speeds(w, 4));
+            if biased {
+                i.imu.gyro_radps += bias.gyro_radps;
+                i.imu.accel_mps2 += bias.accel_mps2;
+            }
+            if told {
+                i.imu_bias = bias;
+            }
+            out = c.update(&hover_command(&v), &VehicleState::default(), &i, 1e-3).unwrap();
+        }
+        out.wrench
+    };
+    let clean = run(false, false);
+    let corrected = run(true, true);
+    assert!((corrected.collective_thrust_n - clean.collective_thrust_n).abs() < 1e-4);
+    assert!((corrected.torque_nm.raw() - clean.torque_nm.raw()).norm() < 1e-5);
+    // Uncorrected, the 0.3 m/s² reads as thrust the vehicle already has: the command drops by m·0.3.
+    let raw = run(true, false);
+    let drop = clean.collective_thrust_n - raw.collective_thrust_n;
+    assert!((drop - v.mass_kg * 0.3).abs() < 0.02, "thrust drop {drop} N");
+}
+
 #[test]
 fn an_unexplained_angular_acceleration_is_cancelled() {
     let v = vehicle();
