@@ -145,7 +145,8 @@ impl OuterVariant {
         }
     }
 
-    /// A default-tuned instance of `kind`, or `None` if it is not compiled in.
+    /// An instance of `kind` on the standard gains (`GeometricGains::default()`, whatever the inner
+    /// loop; the stack itself uses `GeometricGains::matched_to`), or `None` if it is not compiled in.
     pub fn new(kind: OuterKind, vehicle: &VehicleParams) -> Option<Self> {
         Self::with_gains(kind, vehicle, Default::default())
     }

@@ -5,12 +5,13 @@ use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
 use crate::report::{EstimationSummary, EstimatorReport, FlightReport, IndiReport, PlantErrorsReport};
 use crate::truth_noise::{TruthNoise, TruthPerturber};
 use cyb_core::estimation::{Eskf, EskfConfig};
+use cyb_core::frames::Vec3;
 use cyb_core::graph::Trajectory;
 use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
 use cyb_core::sensors::GnssAdapter;
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
-use cyb_core::types::Odometry;
+use cyb_core::types::{ImuBias, Odometry};
 use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind};
 use cyb_missions::{Environment, FlightPlan, FlightPlanOptions, Mission};
 use cyb_sim::{PlantErrors, SensorEvent, SensorEvents, SensorsConfig, SimConfig, Simulator};
@@ -235,6 +236,12 @@ pub fn fly(
         }
         if uses_truth {
             stack.on_ground_truth(&perturber.perturb(&sim.truth()));
+            let imu = sim.sensors().imu().model();
+            // The simulator's biases are always finite, so this is always applied.
+            let _ = stack.on_ground_truth_imu_bias(&ImuBias {
+                gyro_radps: Vec3::from_raw(imu.gyro_bias_radps().map(|c| c as f32)),
+                accel_mps2: Vec3::from_raw(imu.accel_bias_mps2().map(|c| c as f32)),
+            });
         }
         if armed_at.is_none() && now >= arm_at {
             match stack.arm(now) {
@@ -312,7 +319,7 @@ pub fn fly(
         mission: mission.name.clone(),
         outer: sel.outer.name().to_string(),
         inner: sel.inner.name().to_string(),
-        outer_gains: gain_set_name(&options.stack.geometric_gains_for(options.selection.inner)).to_string(),
+        outer_gains: gain_set_name(stack.geometric_gains()).to_string(),
         indi: match stack.inner() {
             InnerVariant::Indi(c) => {
                 let st = c.status();

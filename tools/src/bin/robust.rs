@@ -1,7 +1,7 @@
 //! `cyb-robust`: INDI against PID under unmodelled plant errors.
 //!
 //! Flies each mission on the nominal plant and under each model error of the INDI issue (plus a
-//! ten times larger torque) with four stacks: geometric + PID on the standard gains (PID as
+//! ten times larger torque) with five stacks: geometric + PID on the standard gains (PID as
 //! shipped), geometric + INDI on the same standard gains, geometric + INDI on the agile gains
 //! (INDI as shipped), and two PID variants PID does not ship with: the agile gains, and the
 //! standard gains with the motor-lag lead. It prints the RMS tracking errors with the ratios to PID
@@ -70,9 +70,9 @@ fn main() -> ExitCode {
     println!("|---|---|---:|---:|---:|---:|---:|---|---|");
     let mut pass = true;
     let runs = [
-        (InnerKind::Pid, GeometricGains::default()),
-        (InnerKind::Indi, GeometricGains::default()),
-        (InnerKind::Indi, GeometricGains::agile()),
+        (InnerKind::Pid, GeometricGains::matched_to(InnerKind::Pid)),
+        (InnerKind::Indi, GeometricGains::matched_to(InnerKind::Pid)),
+        (InnerKind::Indi, GeometricGains::matched_to(InnerKind::Indi)),
         (InnerKind::Pid, GeometricGains::agile()),
         (InnerKind::Pid, GeometricGains { thrust_lag_compensation: 1.0, ..GeometricGains::default() }),
     ];

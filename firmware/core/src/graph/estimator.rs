@@ -34,6 +34,11 @@ pub trait Estimator {
     fn on_ground_truth(&mut self, _truth: &VehicleState) -> UpdateOutcome {
         UpdateOutcome::Ignored
     }
+    /// The simulated IMU's true biases, for the diagnostic `truth` estimator to report as its
+    /// [`Estimator::imu_bias`]; the default ignores them.
+    fn on_ground_truth_imu_bias(&mut self, _bias: &ImuBias) -> UpdateOutcome {
+        UpdateOutcome::Ignored
+    }
     /// The current estimate, or `None` before initialisation.
     fn state(&self) -> Option<VehicleState>;
     /// The IMU biases the estimate was corrected with, or `None` when this estimator does not

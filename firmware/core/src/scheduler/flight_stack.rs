@@ -4,13 +4,13 @@ use super::counters::{StackCounters, bump, fault_index};
 use crate::allocation::{AllocationError, WlsAllocation, WlsConfig};
 use crate::control::outer::GeometricGains;
 use crate::frames::Vec3;
-use crate::graph::{Allocation, InnerInputs, InnerOutput, Sampler, Trajectory};
+use crate::graph::{Allocation, InnerInputs, InnerOutput, Sampler, Trajectory, UpdateOutcome};
 use crate::sampling::TimeSampler;
 use crate::supervisor::{ArmRefusal, FlightMode, Supervisor, SupervisorConfig};
 use crate::time::{DurationUs, TimeUs};
 use crate::trajectory::PiecewisePolynomial;
 use crate::types::{
-    BaroSample, FlatOutput, ImuSample, MagSample, Odometry, Reference, RotorCommands, RotorFeedback,
+    BaroSample, FlatOutput, ImuBias, ImuSample, MagSample, Odometry, Reference, RotorCommands, RotorFeedback,
     ThrustRates, VehicleState, Wrench,
 };
 use crate::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind, OuterVariant};
@@ -95,6 +95,7 @@ pub enum LoadRefused {
 pub struct FlightStack {
     vehicle: VehicleParams,
     config: StackConfig,
+    geometric_gains: GeometricGains,
     estimator: EstimatorVariant,
     outer: OuterVariant,
     fallback: Option<OuterVariant>,
@@ -145,6 +146,7 @@ impl FlightStack {
         Ok(Self {
             vehicle,
             config,
+            geometric_gains: gains,
             estimator,
             outer,
             fallback,
@@ -240,6 +242,12 @@ impl FlightStack {
     pub fn on_ground_truth(&mut self, truth: &VehicleState) {
         let o = self.estimator.as_dyn_mut().on_ground_truth(truth);
         self.counters.truth.record(o);
+    }
+    /// The simulated IMU's true biases (SITL only; used by the `truth` estimator, see
+    /// [`crate::graph::Estimator::on_ground_truth_imu_bias`]). Not counted: they come with every
+    /// truth sample, which is.
+    pub fn on_ground_truth_imu_bias(&mut self, bias: &ImuBias) -> UpdateOutcome {
+        self.estimator.as_dyn_mut().on_ground_truth_imu_bias(bias)
     }
 
     /// Runs every loop whose deadline is due at `now` and returns the rotor commands to apply.
@@ -351,6 +359,11 @@ impl FlightStack {
     pub fn completed_flights(&self) -> u32 {
         self.supervisor.completed_flights()
     }
+    /// The geometric gains this stack was built with (the outer loop's when it is the geometric
+    /// controller, and the fallback's).
+    pub fn geometric_gains(&self) -> &GeometricGains {
+        &self.geometric_gains
+    }
     /// The inner controller in use (for diagnostics such as INDI's status).
     pub fn inner(&self) -> &InnerVariant {
         &self.inner
@@ -434,6 +447,26 @@ mod tests {
         let sel =
             Selection { outer: OuterKind::Geometric, inner: InnerKind::Pid, estimator: EstimatorKind::Truth };
         FlightStack::new(VehicleParams::reference(), StackConfig::default(), sel).unwrap()
+    }
+
+    /// Without configured gains the stack builds the set matched to its inner loop; configured
+    /// gains win over the match.
+    #[test]
+    fn outer_gains_follow_the_inner_loop_unless_configured() {
+        let build = |inner: InnerKind, gains: Option<GeometricGains>| {
+            let sel = Selection { outer: OuterKind::Geometric, inner, estimator: EstimatorKind::Truth };
+            let config = StackConfig { geometric_gains: gains, ..StackConfig::default() };
+            FlightStack::new(VehicleParams::reference(), config, sel).map(|s| *s.geometric_gains())
+        };
+        assert_eq!(build(InnerKind::Pid, None), Ok(GeometricGains::default()));
+        if InnerKind::Indi.is_compiled() {
+            assert_eq!(build(InnerKind::Indi, None), Ok(GeometricGains::agile()));
+            assert_eq!(
+                build(InnerKind::Indi, Some(GeometricGains::default())),
+                Ok(GeometricGains::default())
+            );
+        }
+        assert_eq!(build(InnerKind::Pid, Some(GeometricGains::agile())), Ok(GeometricGains::agile()));
     }
 
     fn hold(at: Vec3<World>, duration_s: f32) -> PiecewisePolynomial {

@@ -216,6 +216,13 @@ mod tests {
         let on = GeometricController::new(vehicle, gains).update(&hover_state(), &r);
         let lead = on.unwrap().collective_thrust_n - off.unwrap().collective_thrust_n;
         assert_relative_eq!(lead, vehicle.mass_kg * vehicle.motor.time_constant_s * 10.0, epsilon = 1e-4);
+        // A horizontal jerk at hover turns the thrust but does not change its size: no lead.
+        flat.jerk_mps3 = Vec3::new(10.0, -5.0, 0.0);
+        let r = Reference { flat, ..Reference::default() };
+        let off = GeometricController::new(vehicle, GeometricGains::default()).update(&hover_state(), &r);
+        let on = GeometricController::new(vehicle, gains).update(&hover_state(), &r);
+        let lead = on.unwrap().collective_thrust_n - off.unwrap().collective_thrust_n;
+        assert!(lead.abs() < 1e-5, "{lead}");
     }
 
     #[test]

@@ -26,9 +26,10 @@ pub struct GeometricGains {
     /// Each rotor's speed follows its command through a first-order lag `τ_m`, and so, to first
     /// order, does its thrust (`T ∝ ω²`): the collective arrives `τ_m` late. The lead adds
     /// `m c τ_m (j_ref · f̂_ff)`, the reference's rate of change of the feed-forward collective
-    /// `m‖a_ref + g e_z‖` times `c τ_m`, so `T_cmd ≈ T_ff(t + c τ_m)`. Over INDI it halves the mid
-    /// missions' error; over PID on the standard gains it halves it too but crashes the
-    /// time-optimal slalom, so the standard set keeps it off (see `docs/control.md`).
+    /// `m‖a_ref + g e_z‖` times `c τ_m`, so `T_cmd ≈ T_ff(t + c τ_m)`. Over INDI on 25/9/25 it more
+    /// than halved the figure-8, slalom and splits mid errors. Over PID on the standard gains it
+    /// halves those three too (the circle barely moves), but it crashed the time-optimal slalom on
+    /// 3 of 6 seeds, so the standard set keeps it off (see `docs/control.md`).
     pub thrust_lag_compensation: f32,
 }
 
@@ -37,10 +38,11 @@ impl GeometricGains {
     /// (INDI: 90 % of a 3 rad/s roll step in 31 ms in SITL, against PID's 73 ms): position 30,
     /// velocity 9, attitude 30/30/6, about twice the standard set, with the collective's motor-lag
     /// lead on ([`GeometricGains::thrust_lag_compensation`] = 1). PID cannot carry them: its rate
-    /// loop is too slow, and over it 30/10/30 already oscillates on the mid missions (2.4–3.9 cm
-    /// RMS against 0.4–0.6 cm at 25/9/25). The position and velocity gains were picked on the
-    /// time-optimal slalom, the mission most sensitive to them (12 seeds flown, see
-    /// `docs/control.md`). `cyb-sitl fly --outer-gains agile`.
+    /// loop is too slow, and over it these gains track the mid missions worse than the standard
+    /// set does (2.3–3.2 against 1.4–1.7 cm RMS, `cyb-robust`). The set came from a grid flown on
+    /// the time-optimal slalom, the mission most sensitive to the outer gains, and the circle mid,
+    /// where the ratio to PID is tightest: the fastest set that flew every time-optimal and fast
+    /// indoor mission on every seed (see `docs/control.md`). `cyb-sitl fly --outer-gains agile`.
     pub fn agile() -> Self {
         Self {
             kp_per_s2: Vector3::new(30.0, 30.0, 30.0),

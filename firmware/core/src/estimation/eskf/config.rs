@@ -67,7 +67,8 @@ impl Default for AlignmentConfig {
     }
 }
 
-/// Initial 1-σ uncertainty, giving the diagonal of `P` at the first fix.
+/// Initial 1-σ uncertainty at the first fix: the diagonal of `P`, plus, for a tilt from the static
+/// alignment, its correlation with the accelerometer bias (see the `init` module).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InitialUncertainty {
     /// Position per axis [m] (default 0.1); the fix's own σ is used when it is larger.
@@ -154,8 +155,9 @@ impl Default for BaroConfig {
 pub struct MagConfig {
     /// The Earth field in the world, ENU [gauss] (default 0.21 G north, 0.43 G down).
     pub field_world_gauss: Vector3<f32>,
-    /// 1-σ of the derived heading [rad] (default 0.03: about the simulator's 0.005 G per-axis noise over
-    /// its 0.21 G horizontal field, with margin for tilt errors).
+    /// 1-σ of the derived heading [rad] (default 0.024: the simulator's 0.005 G per-axis noise over
+    /// its 0.21 G horizontal field; no margin for tilt errors, which the Jacobian's tilt columns
+    /// carry).
     pub heading_std_rad: f32,
     /// Largest tilt at which a heading is fused [rad] (default 0.35 ≈ 20°; see the `mag` module).
     pub max_tilt_rad: f32,

@@ -221,6 +221,61 @@ mod tests {
         assert!(a.is_some_and(|a| (a.gyro_bias_radps - Vector3::new(0.01, -0.02, 0.005)).norm() < 1e-6));
     }
 
+    /// Levelled on a biased accelerometer, the tilt error is `A b` (module docs), and the initial
+    /// covariance carries exactly that pair: `P_θb = σ_b² A`.
+    #[test]
+    fn a_gnss_start_correlates_the_tilt_error_with_the_accelerometer_bias() {
+        let cfg = EskfConfig::default();
+        let truth = UnitQuaternion::from_euler_angles(0.08, -0.05, 0.0);
+        let bias = Vector3::new(0.05, -0.03, 0.02);
+        let f = truth.inverse_transform_vector(&Vector3::new(0.0, 0.0, GRAVITY_MPS2)) + bias;
+        let mut al = Alignment::default();
+        for k in 0..=200u64 {
+            let imu = ImuSample {
+                time: TimeUs(k * 1000),
+                gyro_radps: Vec3::zeros(),
+                accel_mps2: Vec3::from_raw(f),
+            };
+            al.push(&imu, &cfg.alignment);
+        }
+        let aligned = al.result().expect("a still window");
+        let fix = Odometry {
+            time: TimeUs(200_000),
+            source: OdometrySource::Gnss,
+            position_m: Vec3::zeros(),
+            position_std_m: 0.02,
+            attitude: None,
+            attitude_std_rad: 0.0,
+            velocity_mps: Some(Vec3::zeros()),
+            velocity_std_mps: 0.05,
+        };
+        let (x, p) = initial_state(&aligned, &fix, None, TimeUs(200_000), &cfg);
+        let a = x.attitude.inverse_transform_vector(&Vector3::z()).cross_matrix() / GRAVITY_MPS2;
+        // The true error δθ = Log(q̂⁻¹ q), tilt part (q has the estimate's zero yaw).
+        let err = (x.attitude.inverse() * truth).scaled_axis();
+        let predicted = a * bias;
+        let up = x.attitude.inverse_transform_vector(&Vector3::z());
+        let tilt = |v: Vector3<f32>| v - up * up.dot(&v);
+        assert!((tilt(err) - tilt(predicted)).norm() < 2e-5, "{err:?} vs {predicted:?}");
+        let var_b = cfg.initial.accel_bias_std_mps2 * cfg.initial.accel_bias_std_mps2;
+        let cross = p.fixed_view::<3, 3>(IDX_ATTITUDE, IDX_ACCEL_BIAS).into_owned();
+        assert!((cross - a * var_b).norm() < 1e-9);
+        assert_eq!(cross.transpose(), p.fixed_view::<3, 3>(IDX_ACCEL_BIAS, IDX_ATTITUDE).into_owned());
+        // Still a covariance: symmetric, with no negative eigenvalue.
+        assert!((p - p.transpose()).norm() < 1e-12);
+        let eig = p.cast::<f64>().symmetric_eigenvalues();
+        assert!(eig.iter().all(|&l| l > -1e-12), "{eig:?}");
+        // With MoCap attitude there is no alignment tilt, so no correlation.
+        let mocap = Odometry {
+            source: OdometrySource::MoCap,
+            attitude: Some(crate::frames::Attitude(truth)),
+            attitude_std_rad: 0.01,
+            ..fix
+        };
+        let (_, p) = initial_state(&aligned, &mocap, None, TimeUs(200_000), &cfg);
+        assert_eq!(p.fixed_view::<3, 3>(IDX_ATTITUDE, IDX_ACCEL_BIAS).norm(), 0.0);
+    }
+
     #[test]
     fn a_moving_window_is_refused() {
         let cfg = AlignmentConfig::default();

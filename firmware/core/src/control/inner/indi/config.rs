@@ -39,7 +39,7 @@ pub struct IndiConfig {
     /// Spin-up (G2) yaw term on (the rotors' inertia from the vehicle description). Off by default:
     /// the tangent `g2 = I_r/(2 c_T ω τ)` at the synchronised (delayed) speed over-predicts large
     /// thrust steps, and in SITL it made aggressive tracking worse (figure-8 time-optimal 9.0 vs
-    /// 6.5 cm RMS over the agile gains) without a measured gain elsewhere.
+    /// 6.5 cm RMS over the earlier 40/12/40 outer gains) without a measured gain elsewhere.
     pub spin_up: bool,
 }
 

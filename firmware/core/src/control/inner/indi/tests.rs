@@ -84,42 +84,55 @@ fn thrust_correction_recovers_an_unknown_payload() {
     assert!((c.status().thrust_correction_n - payload_kg * GRAVITY_MPS2).abs() < 1e-2);
 }
 
-/// A measured angular acceleration that the rotors do not explain (a disturbance) is cancelled:
-/// the torque asked for is the modelled torque minus `J·α_f`.
-/// The estimator's IMU biases are taken out before the increment: a biased accelerometer and gyro,
-/// with their biases passed in, ask for the same wrench as unbiased ones; without them the
-/// accelerometer bias reads as missing thrust.
+/// The estimator's IMU biases are taken out before the increment. An accelerometer bias with the
+/// bias passed in asks for the same wrench as no bias; without it, the bias reads as thrust the
+/// vehicle already has. A constant gyro bias would cancel in the derivative anyway, so the gyro
+/// bias here steps (as an estimate does when it converges): passed in with the step, the
+/// angular acceleration stays clean; unknown, the step is a spurious acceleration.
 #[test]
 fn imu_biases_are_removed_before_the_increment() {
     let v = vehicle();
     let w = hover_speed(&v);
-    let bias = ImuBias { gyro_radps: Vec3::new(0.01, -0.02, 0.005), accel_mps2: Vec3::new(0.0, 0.0, 0.3) };
+    let accel_bias = Vec3::<Body>::new(0.0, 0.0, 0.3);
+    let gyro_step = Vec3::<Body>::new(0.05, 0.0, 0.0);
+    // Returns the final wrench and the largest |α_f| seen.
     let run = |biased: bool, told: bool| {
         let mut c = IndiController::new(&v, IndiConfig::default()).unwrap();
         let mut out = InnerOutput::default();
+        let mut max_alpha: f32 = 0.0;
         for k in 0..300 {
             let mut i = inputs(k * 1000, Vector3::zeros(), GRAVITY_MPS2, speeds(w, 4));
             if biased {
+                let bias = ImuBias {
+                    gyro_radps: if k >= 150 { gyro_step } else { Vec3::zeros() },
+                    accel_mps2: accel_bias,
+                };
                 i.imu.gyro_radps += bias.gyro_radps;
                 i.imu.accel_mps2 += bias.accel_mps2;
-            }
-            if told {
-                i.imu_bias = bias;
+                if told {
+                    i.imu_bias = bias;
+                }
             }
             out = c.update(&hover_command(&v), &VehicleState::default(), &i, 1e-3).unwrap();
+            max_alpha = max_alpha.max(c.status().angular_accel_radps2.norm());
         }
-        out.wrench
+        (out.wrench, max_alpha)
     };
-    let clean = run(false, false);
-    let corrected = run(true, true);
+    let (clean, clean_alpha) = run(false, false);
+    let (corrected, corrected_alpha) = run(true, true);
     assert!((corrected.collective_thrust_n - clean.collective_thrust_n).abs() < 1e-4);
     assert!((corrected.torque_nm.raw() - clean.torque_nm.raw()).norm() < 1e-5);
-    // Uncorrected, the 0.3 m/s² reads as thrust the vehicle already has: the command drops by m·0.3.
-    let raw = run(true, false);
+    assert!(corrected_alpha <= clean_alpha + 1e-4, "{corrected_alpha} vs {clean_alpha}");
+    let (raw, raw_alpha) = run(true, false);
+    // Unknown, the 0.3 m/s² reads as thrust the vehicle has: the command drops by m·0.3 ...
     let drop = clean.collective_thrust_n - raw.collective_thrust_n;
     assert!((drop - v.mass_kg * 0.3).abs() < 0.02, "thrust drop {drop} N");
+    // ... and the 0.05 rad/s step shows as a burst of angular acceleration.
+    assert!(raw_alpha > 1.0, "α_f peak {raw_alpha} rad/s² on an unknown gyro step");
 }
 
+/// A measured angular acceleration that the rotors do not explain (a disturbance) is cancelled:
+/// the torque asked for is the modelled torque minus `J·α_f`.
 #[test]
 fn an_unexplained_angular_acceleration_is_cancelled() {
     let v = vehicle();
