@@ -29,7 +29,7 @@ pub struct GeometricGains {
     /// `m‖a_ref + g e_z‖` times `c τ_m`, so `T_cmd ≈ T_ff(t + c τ_m)`. Over INDI on 25/9/25 it more
     /// than halved the figure-8, slalom and splits mid errors. Over PID on the standard gains it
     /// halves those three too (the circle barely moves), but it crashed the time-optimal slalom on
-    /// 3 of 6 seeds, so the standard set keeps it off (see `docs/control.md`).
+    /// 5 of 6 seeds, so the standard set keeps it off (see `docs/control.md`).
     pub thrust_lag_compensation: f32,
 }
 
