@@ -28,7 +28,7 @@ pub struct ProcessNoise {
     pub accel_bias_walk_mps3_rthz: f32,
     /// Tuning factor multiplying every variance of `Q` (≥ 1 makes the filter humbler). Default 1.4:
     /// the densities alone leave the filter over-confident on the MoCap mid missions in SITL
-    /// (average NEES 18–21 instead of 15, mostly attitude and velocity) while the GNSS ones sit in
+    /// (average NEES 17.9–21.2 instead of 15, mostly attitude and velocity) while the GNSS ones sit in
     /// the band; 1.4 puts all eight inside the 20-seed 95 % band (`cyb-nees`; 1.3 left the MoCap
     /// circle at 17.7, above it).
     pub inflation: f32,

@@ -6,8 +6,8 @@
 //!
 //! **Signals.** Each tick takes the gyro `ω_g` and the specific force along body z `f_z`, both less
 //! the estimator's IMU biases (an accelerometer bias would otherwise pass straight into the thrust
-//! increment as `m b_z`), and the rotor speeds `ω_r,i` (eRPM feedback, or the motor model when it is stale; see
-//! [`RotorSpeeds`]). All of them pass through one sync filter `H` (second-order Butterworth, the
+//! increment as `m b_z`), and the rotor speeds `ω_r,i` (eRPM feedback, or the motor model when it
+//! is stale; see [`RotorSpeeds`]). All of them pass through one sync filter `H` (second-order Butterworth, the
 //! same instance for every channel), so they carry the same delay. With `y[k] = H(x)[k]`:
 //!
 //! ```text
