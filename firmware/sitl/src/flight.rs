@@ -319,7 +319,7 @@ pub fn fly(
         mission: mission.name.clone(),
         outer: sel.outer.name().to_string(),
         inner: sel.inner.name().to_string(),
-        outer_gains: gain_set_name(stack.geometric_gains()).to_string(),
+        outer_gains: gain_set_name(&stack.geometric_gains()).to_string(),
         indi: match stack.inner() {
             InnerVariant::Indi(c) => {
                 let st = c.status();

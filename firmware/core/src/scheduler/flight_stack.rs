@@ -95,7 +95,6 @@ pub enum LoadRefused {
 pub struct FlightStack {
     vehicle: VehicleParams,
     config: StackConfig,
-    geometric_gains: GeometricGains,
     estimator: EstimatorVariant,
     outer: OuterVariant,
     fallback: Option<OuterVariant>,
@@ -146,7 +145,6 @@ impl FlightStack {
         Ok(Self {
             vehicle,
             config,
-            geometric_gains: gains,
             estimator,
             outer,
             fallback,
@@ -361,8 +359,8 @@ impl FlightStack {
     }
     /// The geometric gains this stack was built with (the outer loop's when it is the geometric
     /// controller, and the fallback's).
-    pub fn geometric_gains(&self) -> &GeometricGains {
-        &self.geometric_gains
+    pub fn geometric_gains(&self) -> GeometricGains {
+        self.config.geometric_gains_for(self.inner.kind())
     }
     /// The inner controller in use (for diagnostics such as INDI's status).
     pub fn inner(&self) -> &InnerVariant {
@@ -456,7 +454,7 @@ mod tests {
         let build = |inner: InnerKind, gains: Option<GeometricGains>| {
             let sel = Selection { outer: OuterKind::Geometric, inner, estimator: EstimatorKind::Truth };
             let config = StackConfig { geometric_gains: gains, ..StackConfig::default() };
-            FlightStack::new(VehicleParams::reference(), config, sel).map(|s| *s.geometric_gains())
+            FlightStack::new(VehicleParams::reference(), config, sel).map(|s| s.geometric_gains())
         };
         assert_eq!(build(InnerKind::Pid, None), Ok(GeometricGains::default()));
         if InnerKind::Indi.is_compiled() {
