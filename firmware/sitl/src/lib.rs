@@ -7,6 +7,7 @@
 pub mod flight;
 pub mod fly_flags;
 pub mod metrics;
+pub mod model_errors;
 pub mod odometry_faults;
 pub mod rate_step;
 pub mod report;

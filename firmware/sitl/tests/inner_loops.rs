@@ -5,9 +5,9 @@
 use cyb_core::control::outer::GeometricGains;
 use cyb_core::variants::InnerKind;
 use cyb_sim::PlantErrors;
+use cyb_sitl::model_errors::model_error_cases;
 use cyb_sitl::rate_step::{RateStepOptions, rate_step};
 use cyb_sitl::{FlightOptions, FlightReport, fly_file};
-use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
 fn mission(name: &str) -> PathBuf {
@@ -40,23 +40,14 @@ fn indi_roll_rate_step_rises_within_40_ms_and_overshoots_at_most_10_percent() {
     assert!(pid.rise_90_s.is_none_or(|t| t > rise), "PID {:?} vs INDI {rise}", pid.rise_90_s);
 }
 
-fn cases() -> [(&'static str, PlantErrors); 5] {
-    let nominal = PlantErrors::default();
-    let mut weak = nominal;
-    weak.rotor_thrust_scale[1] = 0.85;
-    [
-        ("payload +30 %", PlantErrors { payload_kg: 0.18, ..nominal }),
-        ("CoG 1 cm", PlantErrors { cog_offset_m: Vector3::new(0.01, 0.0, 0.0), ..nominal }),
-        ("rotor 2 at 85 %", weak),
-        (
-            "0.02 N·m roll torque",
-            PlantErrors { torque_disturbance_nm: Vector3::new(0.02, 0.0, 0.0), ..nominal },
-        ),
-        (
-            "0.2 N·m roll torque",
-            PlantErrors { torque_disturbance_nm: Vector3::new(0.2, 0.0, 0.0), ..nominal },
-        ),
-    ]
+/// Asserts `indi` halved `pid`'s RMS tracking error.
+fn assert_halves(flag: &str, indi: &FlightReport, pid: &FlightReport) {
+    assert!(
+        indi.rms_error_m <= 0.5 * pid.rms_error_m,
+        "{flag}: INDI {:.2} cm vs PID {:.2} cm",
+        indi.rms_error_m * 100.0,
+        pid.rms_error_m * 100.0
+    );
 }
 
 /// On the same outer gains, INDI's own robustness: it halves PID's error under a payload, a CoG
@@ -65,19 +56,18 @@ fn cases() -> [(&'static str, PlantErrors); 5] {
 /// other, which `cyb-robust` prints.)
 #[test]
 fn on_the_same_outer_gains_indi_rejects_what_pid_integrates_slowly() {
-    for (label, errors) in cases() {
+    for case in model_error_cases() {
+        let (flag, errors) = (case.flag, case.errors);
         let pid = fly("indoor_circle_mid", InnerKind::Pid, Some(GeometricGains::default()), errors);
         let indi = fly("indoor_circle_mid", InnerKind::Indi, Some(GeometricGains::default()), errors);
-        assert!(pid.completed, "{label}: PID must survive for the comparison: {pid:?}");
-        assert!(indi.completed && !indi.crashed, "{label}: INDI must complete where PID does");
+        assert!(pid.completed, "{flag}: PID must survive for the comparison: {pid:?}");
+        assert!(indi.completed && !indi.crashed, "{flag}: INDI must complete where PID does");
         assert!(indi.plant_errors.active && pid.plant_errors.active);
-        if label.starts_with("payload") || label.starts_with("CoG") || label.starts_with("0.2") {
-            assert!(
-                indi.rms_error_m <= 0.5 * pid.rms_error_m,
-                "{label}: INDI {:.2} cm vs PID {:.2} cm",
-                indi.rms_error_m * 100.0,
-                pid.rms_error_m * 100.0
-            );
+        let slow_for_pid = flag.starts_with("--payload-kg")
+            || flag.starts_with("--cog-offset-m")
+            || flag == "--torque-disturbance-nm 0.2,0,0";
+        if slow_for_pid {
+            assert_halves(flag, &indi, &pid);
         }
     }
 }
@@ -87,17 +77,12 @@ fn on_the_same_outer_gains_indi_rejects_what_pid_integrates_slowly() {
 /// errors. The circle is the mid mission where the ratio is tightest.
 #[test]
 fn indi_as_shipped_halves_pid_s_error_under_every_model_error() {
-    for (label, errors) in cases() {
-        let pid = fly("indoor_circle_mid", InnerKind::Pid, None, errors);
-        let indi = fly("indoor_circle_mid", InnerKind::Indi, None, errors);
-        assert!(pid.completed && indi.completed && !indi.crashed, "{label}");
+    for case in model_error_cases() {
+        let pid = fly("indoor_circle_mid", InnerKind::Pid, None, case.errors);
+        let indi = fly("indoor_circle_mid", InnerKind::Indi, None, case.errors);
+        assert!(pid.completed && indi.completed && !indi.crashed, "{}", case.flag);
         assert_eq!((indi.outer_gains.as_str(), pid.outer_gains.as_str()), ("agile", "standard"));
-        assert!(
-            indi.rms_error_m <= 0.5 * pid.rms_error_m,
-            "{label}: INDI {:.2} cm vs PID {:.2} cm",
-            indi.rms_error_m * 100.0,
-            pid.rms_error_m * 100.0
-        );
+        assert_halves(case.flag, &indi, &pid);
     }
 }
 

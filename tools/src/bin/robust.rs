@@ -16,9 +16,9 @@ use clap::Parser;
 use cyb_core::control::outer::GeometricGains;
 use cyb_core::variants::InnerKind;
 use cyb_sim::PlantErrors;
+use cyb_sitl::model_errors::model_error_cases;
 use cyb_sitl::{FlightOptions, fly_file};
 use cyb_tools::missions_or_indoor_mid;
-use nalgebra::Vector3;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -35,29 +35,10 @@ struct Args {
     check: bool,
 }
 
-/// The model errors of the INDI issue, with the `cyb-sitl fly` flags that switch them on.
+/// The nominal plant, then the model errors of the INDI issue, each labelled with its flag.
 fn cases() -> Vec<(&'static str, PlantErrors)> {
-    let nominal = PlantErrors::default();
-    let mut weak = nominal;
-    weak.rotor_thrust_scale[1] = 0.85;
-    vec![
-        ("nominal", nominal),
-        ("--payload-kg 0.18 (+30 %)", PlantErrors { payload_kg: 0.18, ..nominal }),
-        ("--cog-offset-m 0.01,0,0", PlantErrors { cog_offset_m: Vector3::new(0.01, 0.0, 0.0), ..nominal }),
-        ("--rotor-scale 2=0.85", weak),
-        (
-            "--torque-disturbance-nm 0.02,0,0",
-            PlantErrors { torque_disturbance_nm: Vector3::new(0.02, 0.0, 0.0), ..nominal },
-        ),
-        (
-            "--torque-disturbance-nm 0,0,0.02",
-            PlantErrors { torque_disturbance_nm: Vector3::new(0.0, 0.0, 0.02), ..nominal },
-        ),
-        (
-            "--torque-disturbance-nm 0.2,0,0",
-            PlantErrors { torque_disturbance_nm: Vector3::new(0.2, 0.0, 0.0), ..nominal },
-        ),
-    ]
+    let errors = model_error_cases().map(|case| (case.flag, case.errors));
+    core::iter::once(("nominal", PlantErrors::NONE)).chain(errors).collect()
 }
 
 fn main() -> ExitCode {
