@@ -67,6 +67,23 @@ fn bench<T>(args: &Args, input: impl Fn(u64) -> T, mut step: impl FnMut(&T) -> A
     }
 }
 
+/// One inner-loop step and its allocation, on the flight inputs.
+fn inner_with_wls(
+    args: &Args,
+    v: &VehicleParams,
+    mut inner: impl InnerController,
+    mut wls: WlsAllocation,
+) -> Row {
+    bench(
+        args,
+        |k| flight(v, k),
+        |x| {
+            let out = inner.update(&x.command, &x.state, &x.inputs, DT_S).expect("finite inputs");
+            wls.allocate(&out.wrench, out.spin_up.as_ref())
+        },
+    )
+}
+
 fn main() {
     let args = Args::parse();
     if cfg!(debug_assertions) {
@@ -75,37 +92,12 @@ fn main() {
     let v = VehicleParams::reference();
     let wls = || WlsAllocation::new(&v, WlsConfig::default()).expect("reference vehicle allocates");
 
-    let mut indi = IndiController::new(&v, IndiConfig::default()).expect("reference INDI config");
-    let mut indi_wls = wls();
-    let indi_row = bench(
-        &args,
-        |k| flight(&v, k),
-        |x| {
-            let out = indi.update(&x.command, &x.state, &x.inputs, DT_S).expect("finite inputs");
-            indi_wls.allocate(&out.wrench, out.spin_up.as_ref())
-        },
-    );
+    let indi = IndiController::new(&v, IndiConfig::default()).expect("reference INDI config");
+    let indi_row = inner_with_wls(&args, &v, indi, wls());
     let spin_up = IndiConfig { spin_up: true, ..IndiConfig::default() };
-    let mut indi_g2 = IndiController::new(&v, spin_up).expect("reference INDI config");
-    let mut indi_g2_wls = wls();
-    let indi_g2_row = bench(
-        &args,
-        |k| flight(&v, k),
-        |x| {
-            let out = indi_g2.update(&x.command, &x.state, &x.inputs, DT_S).expect("finite inputs");
-            indi_g2_wls.allocate(&out.wrench, out.spin_up.as_ref())
-        },
-    );
-    let mut pid = PidRateController::new(&v, PidGains::default());
-    let mut pid_wls = wls();
-    let pid_row = bench(
-        &args,
-        |k| flight(&v, k),
-        |x| {
-            let out = pid.update(&x.command, &x.state, &x.inputs, DT_S).expect("finite inputs");
-            pid_wls.allocate(&out.wrench, out.spin_up.as_ref())
-        },
-    );
+    let indi_g2 = IndiController::new(&v, spin_up).expect("reference INDI config");
+    let indi_g2_row = inner_with_wls(&args, &v, indi_g2, wls());
+    let pid_row = inner_with_wls(&args, &v, PidRateController::new(&v, PidGains::default()), wls());
     let mut a = wls();
     let unsaturated_row = bench(&args, |k| unsaturated(&v, k), |w| a.allocate(w, None));
     let mut a = wls();
