@@ -150,6 +150,15 @@ impl OuterVariant {
     pub fn new(kind: OuterKind, vehicle: &VehicleParams) -> Option<Self> {
         Self::with_gains(kind, vehicle, Default::default())
     }
+    /// Replaces the geometric gains (of the controller itself, or of a fallback it keeps), keeping
+    /// its state.
+    pub fn set_geometric_gains(&mut self, gains: crate::control::outer::GeometricGains) {
+        let _ = gains;
+        match *self {
+            #[cfg(feature = "outer-geometric")]
+            OuterVariant::Geometric(ref mut c) => c.set_gains(gains),
+        }
+    }
     /// Which kind this is.
     pub fn kind(&self) -> OuterKind {
         match *self {
@@ -166,25 +175,67 @@ impl OuterVariant {
     }
 }
 
+/// The tunings of every inner loop, whichever flies (switching keeps each one's tuning).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct InnerTuning {
+    /// PID gains.
+    #[cfg(feature = "inner-pid")]
+    pub pid: crate::control::inner::PidGains,
+    /// INDI parameters (`sample_rate_hz` is overridden by the loop rate).
+    #[cfg(feature = "inner-indi")]
+    pub indi: crate::control::inner::IndiConfig,
+}
+
+
 impl InnerVariant {
     /// A default-tuned instance of `kind` for a loop run at `rate_hz` (INDI designs its sync filter
     /// for it), or `None` if it is not compiled in or refuses the vehicle or the rate.
     pub fn new(kind: InnerKind, vehicle: &VehicleParams, rate_hz: f32) -> Option<Self> {
-        let _ = (vehicle, rate_hz);
+        Self::with_tuning(kind, vehicle, rate_hz, &InnerTuning::default())
+    }
+
+    /// An instance of `kind` tuned by `tuning`, or `None` if it is not compiled in or refuses the
+    /// vehicle, the rate or the tuning.
+    pub fn with_tuning(
+        kind: InnerKind,
+        vehicle: &VehicleParams,
+        rate_hz: f32,
+        tuning: &InnerTuning,
+    ) -> Option<Self> {
+        let _ = (vehicle, rate_hz, tuning);
         match kind {
             #[cfg(feature = "inner-pid")]
-            InnerKind::Pid => Some(InnerVariant::Pid(crate::control::inner::PidRateController::new(
-                vehicle,
-                Default::default(),
-            ))),
+            InnerKind::Pid => {
+                Some(InnerVariant::Pid(crate::control::inner::PidRateController::new(vehicle, tuning.pid)))
+            }
             #[cfg(feature = "inner-indi")]
             InnerKind::Indi => {
-                let config =
-                    crate::control::inner::IndiConfig { sample_rate_hz: rate_hz, ..Default::default() };
+                let config = crate::control::inner::IndiConfig { sample_rate_hz: rate_hz, ..tuning.indi };
                 crate::control::inner::IndiController::new(vehicle, config).ok().map(InnerVariant::Indi)
             }
             #[allow(unreachable_patterns)] // every kind is compiled in on a full build
             _ => None,
+        }
+    }
+
+    /// Applies `tuning` to the controller in place, keeping its state; `Err` names the refused
+    /// field and nothing changes.
+    pub fn retune(&mut self, tuning: &InnerTuning) -> Result<(), &'static str> {
+        let _ = tuning;
+        match *self {
+            #[cfg(feature = "inner-pid")]
+            InnerVariant::Pid(ref mut c) => {
+                c.set_gains(tuning.pid);
+                Ok(())
+            }
+            #[cfg(feature = "inner-indi")]
+            InnerVariant::Indi(ref mut c) => {
+                let config = crate::control::inner::IndiConfig {
+                    sample_rate_hz: c.config().sample_rate_hz,
+                    ..tuning.indi
+                };
+                c.set_config(config).map_err(|e| e.field)
+            }
         }
     }
     /// Which kind this is.

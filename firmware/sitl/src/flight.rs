@@ -243,10 +243,13 @@ pub fn fly(
                 accel_mps2: Vec3::from_raw(imu.accel_bias_mps2().map(|c| c as f32)),
             });
         }
+        // The plan starts on the ground where the vehicle stands, so it flies straight from idle.
         if armed_at.is_none() && now >= arm_at {
-            match stack.arm(now) {
-                Ok(()) => armed_at = Some(now),
-                Err(_) => arm_refusals += 1,
+            let started = stack.arm(now).is_ok() && stack.start_trajectory(now).is_ok();
+            if started {
+                armed_at = Some(now);
+            } else {
+                arm_refusals += 1;
             }
         }
         let commands = stack.tick(now);

@@ -6,14 +6,18 @@ use crate::control::outer::GeometricGains;
 use crate::frames::Vec3;
 use crate::graph::{Allocation, InnerInputs, InnerOutput, Sampler, Trajectory, UpdateOutcome};
 use crate::sampling::TimeSampler;
-use crate::supervisor::{ArmRefusal, FlightMode, Supervisor, SupervisorConfig};
+use crate::supervisor::{
+    ArmRefusal, CommandRefusal, FlightMode, PlanLimits, Supervisor, SupervisorConfig, plans,
+};
 use crate::time::{DurationUs, TimeUs};
 use crate::trajectory::PiecewisePolynomial;
 use crate::types::{
     BaroSample, FlatOutput, ImuBias, ImuSample, MagSample, Odometry, Reference, RotorCommands, RotorFeedback,
     ThrustRates, VehicleState, Wrench,
 };
-use crate::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind, OuterVariant};
+use crate::variants::{
+    EstimatorKind, EstimatorVariant, InnerKind, InnerTuning, InnerVariant, OuterKind, OuterVariant,
+};
 use crate::vehicle::VehicleParams;
 
 /// Loop rates and supervisor thresholds.
@@ -30,6 +34,8 @@ pub struct StackConfig {
     /// Gains of the geometric controller, as the outer loop and as the fallback; `None` takes the
     /// set matched to the inner loop ([`GeometricGains::matched_to`]).
     pub geometric_gains: Option<GeometricGains>,
+    /// Tuning of the inner loops.
+    pub inner: InnerTuning,
 }
 
 impl Default for StackConfig {
@@ -40,6 +46,7 @@ impl Default for StackConfig {
             estimate_timeout_s: 0.1,
             supervisor: SupervisorConfig::default(),
             geometric_gains: None,
+            inner: InnerTuning::default(),
         }
     }
 }
@@ -87,8 +94,36 @@ impl core::fmt::Display for StackError {
 /// Why a trajectory or estimator was not loaded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LoadRefused {
-    /// The vehicle is flying; a swap mid-flight is not allowed here.
+    /// The vehicle is flying the trajectory (or, for an estimator, is armed); nothing was replaced.
     Flying,
+}
+
+impl core::fmt::Display for LoadRefused {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("the vehicle is flying it: hold, land or disarm first")
+    }
+}
+
+/// Which plan the sampler is playing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ActivePlan {
+    /// None (disarmed or idle on the ground).
+    None,
+    /// A plan the vehicle made itself (takeoff, hold, land, transfer).
+    Onboard,
+    /// The loaded trajectory.
+    Loaded,
+}
+
+/// What follows the onboard plan when it ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum AfterOnboard {
+    /// Nothing: the sampler holds the end (hold, land).
+    Stay,
+    /// Hold at the end (takeoff).
+    Hold,
+    /// Start the loaded trajectory (transfer).
+    StartLoaded,
 }
 
 /// The flight graph, scheduled.
@@ -101,9 +136,14 @@ pub struct FlightStack {
     inner: InnerVariant,
     allocation: WlsAllocation,
     sampler: TimeSampler,
-    trajectory: Option<PiecewisePolynomial>,
-    /// The loaded trajectory's final point (the supervisor's landing reference), computed at load.
-    trajectory_end: FlatOutput,
+    /// The uploaded trajectory, flown in `Trajectory` mode.
+    loaded: Option<PiecewisePolynomial>,
+    /// The plan the vehicle made itself for the current mode.
+    onboard: PiecewisePolynomial,
+    active: ActivePlan,
+    after_onboard: AfterOnboard,
+    /// The active plan's final point (the supervisor's landing reference), computed when it starts.
+    plan_end: FlatOutput,
     supervisor: Supervisor,
     outer_period: DurationUs,
     inner_period: DurationUs,
@@ -129,13 +169,14 @@ impl FlightStack {
         let gains = config.geometric_gains_for(selection.inner);
         let outer = OuterVariant::with_gains(selection.outer, &vehicle, gains)
             .ok_or(StackError::NotCompiled(selection.outer.name()))?;
-        let inner = InnerVariant::new(selection.inner, &vehicle, config.inner_rate_hz).ok_or_else(|| {
-            if selection.inner.is_compiled() {
-                StackError::Refused(selection.inner.name())
-            } else {
-                StackError::NotCompiled(selection.inner.name())
-            }
-        })?;
+        let inner = InnerVariant::with_tuning(selection.inner, &vehicle, config.inner_rate_hz, &config.inner)
+            .ok_or_else(|| {
+                if selection.inner.is_compiled() {
+                    StackError::Refused(selection.inner.name())
+                } else {
+                    StackError::NotCompiled(selection.inner.name())
+                }
+            })?;
         let estimator = EstimatorVariant::new(selection.estimator, &vehicle)
             .ok_or(StackError::NotCompiled(selection.estimator.name()))?;
         let allocation =
@@ -151,8 +192,11 @@ impl FlightStack {
             inner,
             allocation,
             sampler: TimeSampler::default(),
-            trajectory: None,
-            trajectory_end: FlatOutput::default(),
+            loaded: None,
+            onboard: PiecewisePolynomial::new(),
+            active: ActivePlan::None,
+            after_onboard: AfterOnboard::Stay,
+            plan_end: FlatOutput::default(),
             supervisor: Supervisor::new(config.supervisor),
             outer_period: DurationUs::from_rate_hz(config.outer_rate_hz),
             inner_period: DurationUs::from_rate_hz(config.inner_rate_hz),
@@ -169,46 +213,268 @@ impl FlightStack {
         })
     }
 
-    /// Loads (copies) the trajectory to fly on the next arming. Refused while flying, leaving the
-    /// current one in place.
+    /// Loads (copies) the trajectory that `start_trajectory` flies. Refused while that trajectory
+    /// is being flown, leaving it in place; allowed in every other mode.
     pub fn load_trajectory(&mut self, trajectory: &PiecewisePolynomial) -> Result<(), LoadRefused> {
-        if self.supervisor.mode() == FlightMode::Flying {
+        if self.supervisor.mode() == FlightMode::Trajectory {
             return Err(LoadRefused::Flying);
         }
-        self.trajectory = Some(trajectory.clone());
-        self.trajectory_end = trajectory.evaluate(trajectory.duration_s());
+        self.loaded = Some(trajectory.clone());
         Ok(())
     }
 
-    /// Replaces the estimator (e.g. one built with a non-default configuration). Refused while flying.
+    /// Replaces the estimator (e.g. one built with a non-default configuration). Refused while armed.
     pub fn set_estimator(&mut self, estimator: EstimatorVariant) -> Result<(), LoadRefused> {
-        if self.supervisor.mode() == FlightMode::Flying {
+        if self.supervisor.mode().is_armed() {
             return Err(LoadRefused::Flying);
         }
         self.estimator = estimator;
         Ok(())
     }
 
-    /// Arms and starts the trajectory clock at `now`.
+    /// A fresh estimate at `now`, if there is one.
+    fn fresh_state(&self, now: TimeUs) -> Option<VehicleState> {
+        self.estimator.as_dyn().state().filter(|s| now.secs_since(s.time) <= self.config.estimate_timeout_s)
+    }
+
+    /// True when `state` rests on the floor.
+    fn resting_on_ground(&self, state: &VehicleState) -> bool {
+        let sup = &self.config.supervisor;
+        state.position_m.z() <= sup.landed_altitude_m && state.velocity_mps.norm() <= sup.landed_speed_mps
+    }
+
+    /// Arms: the rotors go to idle on the ground (mode `Idle`). Already armed is not an error.
     pub fn arm(&mut self, now: TimeUs) -> Result<(), ArmRefusal> {
-        let ready = self.estimator.as_dyn().healthy();
-        self.supervisor.arm(ready, self.trajectory.is_some())?;
-        self.sampler.restart(now);
+        if self.supervisor.mode().is_armed() {
+            return Ok(());
+        }
+        if !self.estimator.as_dyn().healthy() {
+            return Err(ArmRefusal::EstimatorNotReady);
+        }
+        let state = self.fresh_state(now).ok_or(ArmRefusal::EstimateStale)?;
+        if !self.resting_on_ground(&state) {
+            return Err(ArmRefusal::NotOnGround);
+        }
         self.outer.as_dyn_mut().reset();
         if let Some(f) = self.fallback.as_mut() {
             f.as_dyn_mut().reset();
         }
         self.inner.as_dyn_mut().reset();
         self.allocation.reset();
+        self.active = ActivePlan::None;
         self.next_outer = now;
         self.next_inner = now;
         self.last_inner = None;
+        self.supervisor.enter(FlightMode::Idle, now);
         Ok(())
     }
 
-    /// Stops the motors at once.
-    pub fn disarm(&mut self) {
-        self.supervisor.disarm();
+    /// Stops the motors at once, in any mode (flight termination).
+    pub fn kill(&mut self, now: TimeUs) {
+        self.supervisor.disarm(now);
+        self.active = ActivePlan::None;
+    }
+
+    /// Disarms. On the ground (idle, or resting at the end of a landing) it always may; in the air
+    /// only with `force`.
+    pub fn disarm(&mut self, now: TimeUs, force: bool) -> Result<(), CommandRefusal> {
+        let mode = self.supervisor.mode();
+        let on_ground = self.state().is_some_and(|s| self.resting_on_ground(&s));
+        if mode.is_flying() && !on_ground && !force {
+            return Err(CommandRefusal::InAir);
+        }
+        self.kill(now);
+        Ok(())
+    }
+
+    /// The reference the vehicle is flying now (or, idle on the ground, its resting estimate): the
+    /// state every onboard plan starts from, so that mode changes are bumpless.
+    fn current_reference(&self, now: TimeUs) -> Result<FlatOutput, CommandRefusal> {
+        if self.supervisor.mode().is_flying() {
+            let r = self.reference.flat;
+            return if r.is_finite() { Ok(r) } else { Err(CommandRefusal::PlanFailed) };
+        }
+        let s = self.fresh_state(now).ok_or(CommandRefusal::NoEstimate)?;
+        Ok(FlatOutput::hover(s.position_m, s.attitude.yaw_rad()))
+    }
+
+    fn plan_limits(&self) -> PlanLimits {
+        let s = &self.config.supervisor;
+        PlanLimits {
+            takeoff_speed_mps: s.takeoff_speed_mps,
+            land_speed_mps: s.land_speed_mps,
+            transfer_speed_mps: s.transfer_speed_mps,
+        }
+    }
+
+    /// Starts playing `plan` (the onboard one, or the loaded trajectory) at `now`, in `mode`.
+    fn begin(&mut self, now: TimeUs, mode: FlightMode, active: ActivePlan, after: AfterOnboard) {
+        let end = match active {
+            ActivePlan::Onboard => self.onboard.evaluate(self.onboard.duration_s()),
+            ActivePlan::Loaded => {
+                self.loaded.as_ref().map_or_else(FlatOutput::default, |t| t.evaluate(t.duration_s()))
+            }
+            ActivePlan::None => FlatOutput::default(),
+        };
+        self.plan_end = end;
+        self.active = active;
+        self.after_onboard = after;
+        self.sampler.restart(now);
+        self.next_outer = self.next_outer.min(now);
+        self.supervisor.enter(mode, now);
+    }
+
+    fn begin_onboard(
+        &mut self,
+        now: TimeUs,
+        mode: FlightMode,
+        plan: Result<PiecewisePolynomial, crate::trajectory::TrajectoryError>,
+        after: AfterOnboard,
+    ) -> Result<(), CommandRefusal> {
+        self.onboard = plan.map_err(|_| CommandRefusal::PlanFailed)?;
+        self.begin(now, mode, ActivePlan::Onboard, after);
+        Ok(())
+    }
+
+    /// Takes off from `Idle`, climbing `height_m` (default: the configured takeoff height) and then
+    /// holding. Repeating it while taking off is accepted and changes nothing.
+    pub fn takeoff(&mut self, now: TimeUs, height_m: Option<f32>) -> Result<(), CommandRefusal> {
+        let height = height_m.unwrap_or(self.config.supervisor.takeoff_height_m);
+        if !(height.is_finite() && (0.2..=50.0).contains(&height)) {
+            return Err(CommandRefusal::BadArgument {
+                name: "takeoff height",
+                value: height,
+                allowed: "0.2 … 50 m",
+            });
+        }
+        match self.supervisor.mode() {
+            FlightMode::Takeoff => return Ok(()),
+            FlightMode::Idle => {}
+            FlightMode::Disarmed => return Err(CommandRefusal::Disarmed),
+            mode => return Err(CommandRefusal::WrongMode { mode, needs: "idle on the ground" }),
+        }
+        let from = self.current_reference(now)?;
+        let plan = plans::takeoff(&from, height, &self.plan_limits());
+        self.begin_onboard(now, FlightMode::Takeoff, plan, AfterOnboard::Hold)
+    }
+
+    /// Starts the loaded trajectory. On the ground it must start where the vehicle is; in the air
+    /// the vehicle first brakes and flies to its start. Repeating it while flying it is accepted.
+    pub fn start_trajectory(&mut self, now: TimeUs) -> Result<(), CommandRefusal> {
+        let mode = self.supervisor.mode();
+        if mode == FlightMode::Trajectory {
+            return Ok(());
+        }
+        if mode == FlightMode::Disarmed {
+            return Err(CommandRefusal::Disarmed);
+        }
+        if mode == FlightMode::Land {
+            return Err(CommandRefusal::WrongMode { mode, needs: "idle, takeoff or hold" });
+        }
+        let start = self.loaded.as_ref().ok_or(CommandRefusal::NoTrajectory)?.evaluate(0.0);
+        let from = self.current_reference(now)?;
+        let distance_m = (start.position_m - from.position_m).norm();
+        if mode == FlightMode::Idle {
+            let tolerance_m = self.config.supervisor.start_tolerance_m;
+            if distance_m > tolerance_m {
+                return Err(CommandRefusal::StartTooFar { distance_m, tolerance_m });
+            }
+            self.begin(now, FlightMode::Trajectory, ActivePlan::Loaded, AfterOnboard::Stay);
+            return Ok(());
+        }
+        let plan = plans::transfer(&from, &start, &self.plan_limits());
+        self.begin_onboard(now, FlightMode::Trajectory, plan, AfterOnboard::StartLoaded)
+    }
+
+    /// Brakes and holds where the vehicle can stop. Repeating it while holding is accepted.
+    pub fn hold(&mut self, now: TimeUs) -> Result<(), CommandRefusal> {
+        match self.supervisor.mode() {
+            FlightMode::Hold => return Ok(()),
+            FlightMode::Takeoff | FlightMode::Trajectory | FlightMode::Land => {}
+            FlightMode::Disarmed => return Err(CommandRefusal::Disarmed),
+            mode => return Err(CommandRefusal::WrongMode { mode, needs: "to be in the air" }),
+        }
+        let from = self.current_reference(now)?;
+        self.begin_onboard(now, FlightMode::Hold, plans::hold(&from), AfterOnboard::Stay)
+    }
+
+    /// Brakes, descends to the floor and disarms once landed. Idle on the ground it disarms at
+    /// once. Repeating it while landing is accepted.
+    pub fn land(&mut self, now: TimeUs) -> Result<(), CommandRefusal> {
+        match self.supervisor.mode() {
+            FlightMode::Land => return Ok(()),
+            FlightMode::Idle => {
+                self.kill(now);
+                return Ok(());
+            }
+            FlightMode::Disarmed => return Err(CommandRefusal::Disarmed),
+            _ => {}
+        }
+        let from = self.current_reference(now)?;
+        let plan = plans::land(&from, 0.0, &self.plan_limits());
+        self.begin_onboard(now, FlightMode::Land, plan, AfterOnboard::Stay)
+    }
+
+    /// Live tuning, applied between ticks: the geometric gains, the inner loops' tunings, the
+    /// supervisor's thresholds and the estimate timeout. Rates and the selection are not changed
+    /// here (see [`FlightStack::select`]). Controllers keep their state. On `Err` (the inner loop
+    /// refused its tuning; the field is named) nothing changed.
+    pub fn retune(&mut self, config: &StackConfig) -> Result<(), &'static str> {
+        self.inner.retune(&config.inner)?;
+        let gains = config.geometric_gains_for(self.inner.kind());
+        self.outer.set_geometric_gains(gains);
+        if let Some(f) = self.fallback.as_mut() {
+            f.set_geometric_gains(gains);
+        }
+        self.config.geometric_gains = config.geometric_gains;
+        self.config.inner = config.inner;
+        self.config.supervisor = config.supervisor;
+        self.config.estimate_timeout_s = config.estimate_timeout_s;
+        self.supervisor.set_config(config.supervisor);
+        Ok(())
+    }
+
+    /// Switches the outer and inner loops among the compiled-in variants, in flight too. The switch
+    /// is bumpless: the new inner loop starts from the commands the old one left (INDI is
+    /// incremental on them), the outer gains follow the inner loop as at build time, and nothing
+    /// else is reset. On `Err` nothing changed.
+    pub fn select(&mut self, outer: OuterKind, inner: InnerKind) -> Result<(), StackError> {
+        let gains = self.config.geometric_gains_for(inner);
+        let new_inner = if inner == self.inner.kind() {
+            None
+        } else {
+            let v = InnerVariant::with_tuning(
+                inner,
+                &self.vehicle,
+                self.config.inner_rate_hz,
+                &self.config.inner,
+            )
+            .ok_or(if inner.is_compiled() {
+                StackError::Refused(inner.name())
+            } else {
+                StackError::NotCompiled(inner.name())
+            })?;
+            Some(v)
+        };
+        let new_outer = if outer == self.outer.kind() {
+            None
+        } else {
+            Some(
+                OuterVariant::with_gains(outer, &self.vehicle, gains)
+                    .ok_or(StackError::NotCompiled(outer.name()))?,
+            )
+        };
+        if let Some(v) = new_inner {
+            self.inner = v;
+        }
+        if let Some(v) = new_outer {
+            self.outer = v;
+        }
+        self.outer.set_geometric_gains(gains);
+        if let Some(f) = self.fallback.as_mut() {
+            f.set_geometric_gains(gains);
+        }
+        Ok(())
     }
 
     /// An IMU sample.
@@ -250,20 +516,18 @@ impl FlightStack {
 
     /// Runs every loop whose deadline is due at `now` and returns the rotor commands to apply.
     pub fn tick(&mut self, now: TimeUs) -> RotorCommands {
-        if self.supervisor.mode() != FlightMode::Flying {
+        if self.supervisor.observe_idle(now) {
+            self.active = ActivePlan::None;
+        }
+        if !self.supervisor.mode().is_armed() {
             self.commands = RotorCommands::disarmed(now);
             return self.commands;
         }
         // Flying blind is worse than stopping: without a fresh estimate the motors stop. (The failsafe
         // issue replaces this with a controlled descent.)
-        let fresh = self
-            .estimator
-            .as_dyn()
-            .state()
-            .filter(|s| now.secs_since(s.time) <= self.config.estimate_timeout_s);
-        let Some(state) = fresh else {
+        let Some(state) = self.fresh_state(now) else {
             bump(&mut self.counters.missing_estimate);
-            self.supervisor.disarm();
+            self.kill(now);
             self.commands = RotorCommands::disarmed(now);
             return self.commands;
         };
@@ -278,18 +542,59 @@ impl FlightStack {
         self.commands
     }
 
+    /// The plan the sampler plays.
+    fn active_plan(&self) -> Option<&PiecewisePolynomial> {
+        plan_of(self.active, &self.onboard, &self.loaded)
+    }
+
+    /// Follows an ended onboard plan with what it leads to (hold after a takeoff, the loaded
+    /// trajectory after a transfer).
+    fn chain_plans(&mut self, now: TimeUs) {
+        match self.after_onboard {
+            AfterOnboard::Stay => {}
+            AfterOnboard::Hold => {
+                let end = self.plan_end;
+                let _ = self.begin_onboard(now, FlightMode::Hold, plans::hold(&end), AfterOnboard::Stay);
+            }
+            AfterOnboard::StartLoaded => {
+                self.begin(now, FlightMode::Trajectory, ActivePlan::Loaded, AfterOnboard::Stay)
+            }
+        }
+    }
+
     fn run_outer(&mut self, now: TimeUs, state: &VehicleState) {
-        let Some(traj) = self.trajectory.as_ref() else { return };
+        if self.active == ActivePlan::Onboard
+            && self.after_onboard != AfterOnboard::Stay
+            && now.secs_since(self.sampler.start()) >= self.onboard.duration_s()
+        {
+            self.chain_plans(now);
+        }
+        let Some(traj) = plan_of(self.active, &self.onboard, &self.loaded) else {
+            // Idle on the ground: the rotors idle until a takeoff or a trajectory.
+            self.thrust_rates = ThrustRates { time: now, ..ThrustRates::default() };
+            return;
+        };
+        let duration_s = traj.duration_s();
         self.reference = self.sampler.sample(traj, now, state);
         bump(&mut self.counters.outer_ticks);
 
-        let done = self.reference.trajectory_time_s >= traj.duration_s();
-        let end = &self.trajectory_end;
+        let done = self.reference.trajectory_time_s >= duration_s;
+        let end = &self.plan_end;
         let on_ground = end.position_m.z() <= self.config.supervisor.landed_altitude_m;
         let height = state.position_m.z() - end.position_m.z();
         if self.supervisor.observe(now, done, on_ground, height, state.velocity_mps.norm()) {
+            self.active = ActivePlan::None;
             self.commands = RotorCommands::disarmed(now);
             return;
+        }
+        // A trajectory that ended in the air holds at its end.
+        if done
+            && !on_ground
+            && self.supervisor.mode() == FlightMode::Trajectory
+            && self.active == ActivePlan::Loaded
+        {
+            let end = self.plan_end;
+            let _ = self.begin_onboard(now, FlightMode::Hold, plans::hold(&end), AfterOnboard::Stay);
         }
 
         match self.outer.as_dyn_mut().update(state, &self.reference) {
@@ -312,7 +617,7 @@ impl FlightStack {
     }
 
     fn run_inner(&mut self, now: TimeUs, state: &VehicleState) {
-        if self.supervisor.mode() != FlightMode::Flying {
+        if !self.supervisor.mode().is_armed() {
             return;
         }
         let dt = self.last_inner.map_or(self.inner_period.as_secs_f32(), |t| now.secs_since(t));
@@ -386,6 +691,14 @@ impl FlightStack {
     pub fn wrench(&self) -> &Wrench {
         &self.wrench
     }
+    /// The latest IMU sample.
+    pub fn last_imu(&self) -> &ImuSample {
+        &self.imu
+    }
+    /// The latest rotor-speed feedback.
+    pub fn rotor_feedback(&self) -> Option<&RotorFeedback> {
+        self.rotor_feedback.as_ref()
+    }
     /// The latest rotor commands.
     pub fn commands(&self) -> &RotorCommands {
         &self.commands
@@ -396,7 +709,20 @@ impl FlightStack {
     }
     /// The loaded trajectory.
     pub fn trajectory(&self) -> Option<&PiecewisePolynomial> {
-        self.trajectory.as_ref()
+        self.loaded.as_ref()
+    }
+    /// Which plan is being flown, and how far along it the reference is [s] with its duration [s].
+    pub fn plan_progress(&self) -> (ActivePlan, f32, f32) {
+        let duration = self.active_plan().map_or(0.0, |p| p.duration_s());
+        (self.active, self.reference.trajectory_time_s.min(duration), duration)
+    }
+    /// When the current mode was entered.
+    pub fn mode_since(&self) -> TimeUs {
+        self.supervisor.mode_since()
+    }
+    /// The stack's configuration.
+    pub fn config(&self) -> &StackConfig {
+        &self.config
     }
     /// The vehicle description in use.
     pub fn vehicle(&self) -> &VehicleParams {
@@ -405,6 +731,19 @@ impl FlightStack {
     /// The implementations in use.
     pub fn selection(&self) -> Selection {
         Selection { outer: self.outer.kind(), inner: self.inner.kind(), estimator: self.estimator.kind() }
+    }
+}
+
+/// The plan `active` names (a free function, so the sampler can be borrowed beside it).
+fn plan_of<'a>(
+    active: ActivePlan,
+    onboard: &'a PiecewisePolynomial,
+    loaded: &'a Option<PiecewisePolynomial>,
+) -> Option<&'a PiecewisePolynomial> {
+    match active {
+        ActivePlan::None => None,
+        ActivePlan::Onboard => Some(onboard),
+        ActivePlan::Loaded => loaded.as_ref(),
     }
 }
 
@@ -501,26 +840,134 @@ mod tests {
         assert_eq!(advance(TimeUs(0), DurationUs(1000), TimeUs(5000)), TimeUs(6000));
     }
 
+    /// Armed on the ground at the origin, flying `traj` (which starts there).
+    fn flying(traj: &PiecewisePolynomial) -> FlightStack {
+        let mut s = stack();
+        s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
+        s.load_trajectory(traj).unwrap();
+        s.arm(TimeUs(0)).unwrap();
+        s.start_trajectory(TimeUs(0)).unwrap();
+        s
+    }
+
     #[test]
-    fn arming_needs_an_estimate_and_a_trajectory() {
+    fn arming_checks_the_estimate_and_the_ground() {
         let mut s = stack();
         assert_eq!(s.arm(TimeUs(0)), Err(ArmRefusal::EstimatorNotReady));
         s.on_ground_truth(&at_rest(TimeUs(0), 1.0));
-        assert_eq!(s.arm(TimeUs(0)), Err(ArmRefusal::NoTrajectory));
-        s.load_trajectory(&hold(Vec3::new(0.0, 0.0, 1.0), 5.0)).unwrap();
+        assert_eq!(s.arm(TimeUs(0)), Err(ArmRefusal::NotOnGround));
+        assert_eq!(s.arm(TimeUs(200_000)), Err(ArmRefusal::EstimateStale));
+        s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
         assert_eq!(s.arm(TimeUs(0)), Ok(()));
+        assert_eq!(s.mode(), FlightMode::Idle);
+        assert_eq!(s.arm(TimeUs(0)), Ok(()), "arming twice is not an error");
+        assert_eq!(s.start_trajectory(TimeUs(0)), Err(CommandRefusal::NoTrajectory));
+    }
+
+    #[test]
+    fn the_flown_trajectory_cannot_be_replaced_but_a_held_one_can() {
+        let mut s = flying(&hold(Vec3::zeros(), 5.0));
         assert_eq!(s.load_trajectory(&hold(Vec3::zeros(), 1.0)), Err(LoadRefused::Flying));
+        assert_eq!(s.trajectory().unwrap().duration_s(), 5.0, "the old one is intact");
+        s.hold(TimeUs(1000)).unwrap();
+        assert_eq!(s.load_trajectory(&hold(Vec3::zeros(), 1.0)), Ok(()));
+    }
+
+    #[test]
+    fn on_the_ground_a_trajectory_must_start_at_the_vehicle() {
+        let mut s = stack();
+        s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
+        s.load_trajectory(&hold(Vec3::new(2.0, 0.0, 0.0), 5.0)).unwrap();
+        s.arm(TimeUs(0)).unwrap();
+        match s.start_trajectory(TimeUs(0)) {
+            Err(CommandRefusal::StartTooFar { distance_m, .. }) => assert!((distance_m - 2.0).abs() < 1e-5),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(s.mode(), FlightMode::Idle);
+    }
+
+    #[test]
+    fn idle_on_the_ground_disarms_by_itself() {
+        let mut s = stack();
+        s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
+        s.arm(TimeUs(0)).unwrap();
+        let idle_s = StackConfig::default().supervisor.idle_disarm_s;
+        for k in 0..=(idle_s as u64 * 100) {
+            let now = TimeUs(k * 10_000);
+            s.on_ground_truth(&at_rest(now, 0.0));
+            let c = s.tick(now);
+            if k < idle_s as u64 * 100 {
+                assert!(c.armed, "{k}");
+            }
+        }
+        assert_eq!(s.mode(), FlightMode::Disarmed);
+    }
+
+    /// A whole flight on commands: the truth estimator is fed the reference itself, as if the
+    /// vehicle tracked perfectly, so the mode logic is what is under test.
+    #[test]
+    fn takeoff_hold_trajectory_land_on_commands() {
+        let mut s = stack();
+        let mut now = TimeUs(0);
+        let mut state = at_rest(now, 0.0);
+        s.on_ground_truth(&state);
+        s.arm(now).unwrap();
+        assert_eq!(s.disarm(now, false), Ok(()), "on the ground a disarm needs no force");
+        s.arm(now).unwrap();
+        assert_eq!(
+            s.hold(now),
+            Err(CommandRefusal::WrongMode { mode: FlightMode::Idle, needs: "to be in the air" })
+        );
+        s.takeoff(now, Some(1.5)).unwrap();
+        assert_eq!(s.takeoff(now, Some(1.5)), Ok(()), "a repeated takeoff changes nothing");
+        let run = |s: &mut FlightStack, seconds: f32, now: &mut TimeUs, state: &mut VehicleState| {
+            for _ in 0..(seconds * 1000.0) as u64 {
+                *now = *now + DurationUs(1000);
+                state.time = *now;
+                s.on_ground_truth(state);
+                s.tick(*now);
+                state.position_m = s.reference().flat.position_m;
+                state.velocity_mps = s.reference().flat.velocity_mps;
+            }
+        };
+        run(&mut s, 6.0, &mut now, &mut state);
+        assert_eq!(s.mode(), FlightMode::Hold, "the takeoff ends in a hold");
+        assert!((state.position_m.z() - 1.5).abs() < 1e-3, "{:?}", state.position_m);
+        assert_eq!(s.disarm(now, false), Err(CommandRefusal::InAir));
+
+        // A trajectory elsewhere in the air: the vehicle flies to its start, flies it, then holds.
+        let far = Vec3::new(2.0, 1.0, 2.0);
+        s.load_trajectory(&hold(far, 1.0)).unwrap();
+        s.start_trajectory(now).unwrap();
+        assert_eq!(s.plan_progress().0, ActivePlan::Onboard, "transfer first");
+        run(&mut s, 8.0, &mut now, &mut state);
+        assert_eq!(s.mode(), FlightMode::Hold, "a trajectory that ends in the air holds");
+        assert!((state.position_m - far).norm() < 1e-3, "{:?}", state.position_m);
+
+        s.land(now).unwrap();
+        assert_eq!(s.mode(), FlightMode::Land);
+        // 2 m at a peak of 0.5 m/s takes 7.5 s, then 1 s at rest and 0.3 s to confirm.
+        run(&mut s, 10.0, &mut now, &mut state);
+        assert_eq!(s.mode(), FlightMode::Disarmed, "landed and disarmed");
+        assert_eq!(s.completed_flights(), 1);
+        assert!(state.position_m.z().abs() < 1e-3);
+    }
+
+    #[test]
+    fn kill_stops_the_motors_in_the_air() {
+        let mut s = flying(&hold(Vec3::zeros(), 5.0));
+        assert!(s.tick(TimeUs(1000)).armed);
+        s.kill(TimeUs(2000));
+        assert!(!s.tick(TimeUs(3000)).armed);
+        assert_eq!(s.mode(), FlightMode::Disarmed);
     }
 
     #[test]
     fn loops_run_at_their_rates_and_hover_commands_weight() {
-        let mut s = stack();
-        s.on_ground_truth(&at_rest(TimeUs(0), 1.0));
-        s.load_trajectory(&hold(Vec3::new(0.0, 0.0, 1.0), 5.0)).unwrap();
-        s.arm(TimeUs(0)).unwrap();
+        let mut s = flying(&hold(Vec3::zeros(), 5.0));
         for k in 0..1000u64 {
             let now = TimeUs(k * 1000);
-            s.on_ground_truth(&at_rest(now, 1.0));
+            s.on_ground_truth(&at_rest(now, 0.0));
             let c = s.tick(now);
             assert!(c.armed && c.throttle[..4].iter().all(|u| (0.0..=1.0).contains(u)));
         }
@@ -532,15 +979,12 @@ mod tests {
 
     #[test]
     fn a_non_finite_reference_falls_back_to_level_hover() {
-        let mut s = stack();
         // A septic coefficient that overflows f32 a few seconds in.
-        let mut seg = PolySegment::hold(Vec3::new(0.0, 0.0, 1.0), 0.0, 10.0);
+        let mut seg = PolySegment::hold(Vec3::zeros(), 0.0, 10.0);
         seg.coeffs[0][7] = 3.0e38;
-        s.on_ground_truth(&at_rest(TimeUs(0), 1.0));
-        s.load_trajectory(&PiecewisePolynomial::from_segments(&[seg]).unwrap()).unwrap();
-        s.arm(TimeUs(0)).unwrap();
+        let mut s = flying(&PiecewisePolynomial::from_segments(&[seg]).unwrap());
         let now = TimeUs(5_000_000);
-        s.on_ground_truth(&at_rest(now, 1.0));
+        s.on_ground_truth(&at_rest(now, 0.0));
         let c = s.tick(now);
         assert!(s.counters().outer_faults[0] >= 1, "{:?}", s.counters());
         assert!(s.counters().outer_fallbacks >= 1);
@@ -560,10 +1004,7 @@ mod tests {
 
     #[test]
     fn a_stale_estimate_stops_the_motors() {
-        let mut s = stack();
-        s.on_ground_truth(&at_rest(TimeUs(0), 1.0));
-        s.load_trajectory(&hold(Vec3::new(0.0, 0.0, 1.0), 5.0)).unwrap();
-        s.arm(TimeUs(0)).unwrap();
+        let mut s = flying(&hold(Vec3::zeros(), 5.0));
         assert!(s.tick(TimeUs(50_000)).armed);
         let c = s.tick(TimeUs(150_000));
         assert!(!c.armed);
@@ -573,10 +1014,7 @@ mod tests {
 
     #[test]
     fn a_plan_that_ends_on_the_ground_auto_disarms() {
-        let mut s = stack();
-        s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
-        s.load_trajectory(&hold(Vec3::zeros(), 0.5)).unwrap();
-        s.arm(TimeUs(0)).unwrap();
+        let mut s = flying(&hold(Vec3::zeros(), 0.5));
         let mut disarmed_at = None;
         for k in 0..2000u64 {
             let now = TimeUs(k * 1000);

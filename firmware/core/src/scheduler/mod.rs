@@ -9,4 +9,4 @@ mod counters;
 mod flight_stack;
 
 pub use counters::{OutcomeCounts, StackCounters};
-pub use flight_stack::{FlightStack, LoadRefused, Selection, StackConfig, StackError};
+pub use flight_stack::{ActivePlan, FlightStack, LoadRefused, Selection, StackConfig, StackError};

@@ -1,50 +1,98 @@
 //! Flight modes and the transitions between them.
 //!
 //! ```text
-//! Disarmed ──arm()──> Flying ──(trajectory done ∧ landed for `landed_hold_s`)──> Disarmed
-//!     ^                  │
-//!     └────disarm()──────┘
+//!            arm                takeoff               (plan ends)
+//! Disarmed ───────> Idle ───────────────> Takeoff ─────────────> Hold <──┐
+//!    ^  ^            │ start (trajectory starts at the vehicle)    │  ^    │ hold / (ends in the air)
+//!    │  │(idle_      v                                    start  v  │    │
+//!    │  │ disarm_s) Trajectory <───────────────────────────────────┘  │    │
+//!    │  └─────────── │ (ends on the ground, landed for landed_hold_s) └────┘
+//!    │               v land (from Takeoff, Hold or Trajectory)
+//!    └─(landed)──── Land
+//! kill / disarm: any mode → Disarmed (a disarm in the air needs force)
 //! ```
 //!
-//! Arming needs a healthy estimate and a loaded trajectory. "Landed" means the trajectory has ended
-//! on the ground (its final reference is within `landed_altitude_m` of the world floor, z = 0), the
-//! estimated speed is below `landed_speed_mps`, and the vehicle is within `landed_altitude_m` of the
-//! final reference.
+//! "Landed" means the active plan has ended on the ground (its final reference is within
+//! `landed_altitude_m` of the world floor, z = 0), the estimated speed is below `landed_speed_mps`,
+//! and the vehicle is within `landed_altitude_m` of the final reference. The plans each mode flies
+//! are in [`super::plans`]; the [`crate::scheduler::FlightStack`] builds them.
 
 use crate::time::TimeUs;
 
 /// The vehicle's flight mode.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Hash)]
 pub enum FlightMode {
     /// Motors stopped.
     #[default]
     Disarmed,
-    /// Armed and tracking the loaded trajectory.
-    Flying,
+    /// Armed on the ground, rotors at idle, waiting for a takeoff or a trajectory.
+    Idle,
+    /// Climbing to the takeoff height.
+    Takeoff,
+    /// Holding a position in the air.
+    Hold,
+    /// Flying the loaded trajectory (after a transfer to its start, when needed).
+    Trajectory,
+    /// Descending to land; disarms once landed.
+    Land,
 }
 
-/// Why `arm` was refused.
+impl FlightMode {
+    /// Every mode.
+    pub const ALL: [FlightMode; 6] = [
+        FlightMode::Disarmed,
+        FlightMode::Idle,
+        FlightMode::Takeoff,
+        FlightMode::Hold,
+        FlightMode::Trajectory,
+        FlightMode::Land,
+    ];
+
+    /// True when the motors may spin.
+    pub const fn is_armed(self) -> bool {
+        !matches!(self, FlightMode::Disarmed)
+    }
+
+    /// True when the controllers fly a plan (every armed mode but `Idle`).
+    pub const fn is_flying(self) -> bool {
+        matches!(self, FlightMode::Takeoff | FlightMode::Hold | FlightMode::Trajectory | FlightMode::Land)
+    }
+
+    /// The name shown to users.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FlightMode::Disarmed => "disarmed",
+            FlightMode::Idle => "idle",
+            FlightMode::Takeoff => "takeoff",
+            FlightMode::Hold => "hold",
+            FlightMode::Trajectory => "trajectory",
+            FlightMode::Land => "land",
+        }
+    }
+}
+
+/// Why arming was refused (the pre-arm checks).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ArmRefusal {
     /// The estimator is not initialised or not healthy.
     EstimatorNotReady,
-    /// No trajectory is loaded.
-    NoTrajectory,
-    /// Already armed.
-    AlreadyArmed,
+    /// The estimate is older than the stack's estimate timeout.
+    EstimateStale,
+    /// The vehicle is not resting on the ground.
+    NotOnGround,
 }
 
 impl core::fmt::Display for ArmRefusal {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str(match self {
             ArmRefusal::EstimatorNotReady => "estimator not ready",
-            ArmRefusal::NoTrajectory => "no trajectory loaded",
-            ArmRefusal::AlreadyArmed => "already armed",
+            ArmRefusal::EstimateStale => "estimate is stale",
+            ArmRefusal::NotOnGround => "vehicle is not resting on the ground",
         })
     }
 }
 
-/// Thresholds of the supervisor.
+/// Thresholds of the supervisor and the limits of the plans it asks for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SupervisorConfig {
     /// Largest speed that still counts as landed [m/s].
@@ -56,6 +104,18 @@ pub struct SupervisorConfig {
     /// Once the plan has ended on the ground and the vehicle is within this height of its final
     /// point, the rotors spool down to idle while the landed condition is confirmed [m].
     pub spool_down_height_m: f32,
+    /// Height a takeoff climbs to, above the point it starts from [m].
+    pub takeoff_height_m: f32,
+    /// Peak climb speed of a takeoff [m/s].
+    pub takeoff_speed_mps: f32,
+    /// Peak descent speed of a landing [m/s].
+    pub land_speed_mps: f32,
+    /// Peak speed of the transfer from a hold to a trajectory's start [m/s].
+    pub transfer_speed_mps: f32,
+    /// A trajectory started on the ground must begin within this distance of the vehicle [m].
+    pub start_tolerance_m: f32,
+    /// Armed on the ground with nothing to do for this long, the vehicle disarms [s].
+    pub idle_disarm_s: f32,
 }
 
 impl Default for SupervisorConfig {
@@ -65,15 +125,22 @@ impl Default for SupervisorConfig {
             landed_altitude_m: 0.08,
             landed_hold_s: 0.3,
             spool_down_height_m: 0.02,
+            takeoff_height_m: 1.0,
+            takeoff_speed_mps: 0.7,
+            land_speed_mps: 0.5,
+            transfer_speed_mps: 1.0,
+            start_tolerance_m: 0.3,
+            idle_disarm_s: 10.0,
         }
     }
 }
 
-/// Arming and mode logic (module docs).
+/// The mode, and the timers of the automatic transitions (module docs).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Supervisor {
     config: SupervisorConfig,
     mode: FlightMode,
+    mode_since: TimeUs,
     landed_since: Option<TimeUs>,
     completed_flights: u32,
 }
@@ -87,46 +154,58 @@ impl Supervisor {
     pub fn mode(&self) -> FlightMode {
         self.mode
     }
+    /// When the current mode was entered.
+    pub fn mode_since(&self) -> TimeUs {
+        self.mode_since
+    }
+    /// The thresholds.
+    pub fn config(&self) -> &SupervisorConfig {
+        &self.config
+    }
+    /// Replaces the thresholds (between ticks).
+    pub fn set_config(&mut self, config: SupervisorConfig) {
+        self.config = config;
+    }
     /// Flights that ended by landing and auto-disarming.
     pub fn completed_flights(&self) -> u32 {
         self.completed_flights
     }
-    /// Arms when the preconditions hold.
-    pub fn arm(&mut self, estimator_ready: bool, trajectory_loaded: bool) -> Result<(), ArmRefusal> {
-        if self.mode == FlightMode::Flying {
-            return Err(ArmRefusal::AlreadyArmed);
+    /// Enters `mode` at `now`. The flight stack checks each command's preconditions first.
+    pub fn enter(&mut self, mode: FlightMode, now: TimeUs) {
+        if mode != self.mode {
+            self.mode = mode;
+            self.mode_since = now;
         }
-        if !estimator_ready {
-            return Err(ArmRefusal::EstimatorNotReady);
-        }
-        if !trajectory_loaded {
-            return Err(ArmRefusal::NoTrajectory);
-        }
-        self.mode = FlightMode::Flying;
         self.landed_since = None;
-        Ok(())
     }
     /// Stops the motors.
-    pub fn disarm(&mut self) {
-        self.mode = FlightMode::Disarmed;
-        self.landed_since = None;
+    pub fn disarm(&mut self, now: TimeUs) {
+        self.enter(FlightMode::Disarmed, now);
+    }
+    /// Disarms after `idle_disarm_s` in `Idle`; returns `true` when it just did.
+    pub fn observe_idle(&mut self, now: TimeUs) -> bool {
+        if self.mode == FlightMode::Idle && now.secs_since(self.mode_since) >= self.config.idle_disarm_s {
+            self.disarm(now);
+            return true;
+        }
+        false
     }
     /// Checks the landed condition; returns `true` when it just auto-disarmed.
     ///
-    /// `height_above_final_m` is the estimated height over the trajectory's final point, and
+    /// `height_above_final_m` is the estimated height over the active plan's final point, and
     /// `final_on_ground` whether that final point is on the ground.
     pub fn observe(
         &mut self,
         now: TimeUs,
-        trajectory_done: bool,
+        plan_done: bool,
         final_on_ground: bool,
         height_above_final_m: f32,
         speed_mps: f32,
     ) -> bool {
-        if self.mode != FlightMode::Flying {
+        if !self.mode.is_flying() {
             return false;
         }
-        let landed = trajectory_done
+        let landed = plan_done
             && final_on_ground
             && height_above_final_m.abs() < self.config.landed_altitude_m
             && speed_mps < self.config.landed_speed_mps;
@@ -136,7 +215,7 @@ impl Supervisor {
         }
         let since = *self.landed_since.get_or_insert(now);
         if now.secs_since(since) >= self.config.landed_hold_s {
-            self.disarm();
+            self.disarm(now);
             self.completed_flights = self.completed_flights.saturating_add(1);
             return true;
         }
@@ -149,18 +228,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn arming_needs_estimate_and_trajectory() {
-        let mut s = Supervisor::new(SupervisorConfig::default());
-        assert_eq!(s.arm(false, true), Err(ArmRefusal::EstimatorNotReady));
-        assert_eq!(s.arm(true, false), Err(ArmRefusal::NoTrajectory));
-        assert_eq!(s.arm(true, true), Ok(()));
-        assert_eq!(s.arm(true, true), Err(ArmRefusal::AlreadyArmed));
-    }
-
-    #[test]
     fn auto_disarm_waits_for_the_hold_time() {
         let mut s = Supervisor::new(SupervisorConfig::default());
-        s.arm(true, true).unwrap();
+        s.enter(FlightMode::Trajectory, TimeUs(0));
         assert!(!s.observe(TimeUs(0), true, true, 0.01, 0.0));
         assert!(!s.observe(TimeUs(200_000), true, true, 0.01, 0.0));
         // The condition breaks, so the hold restarts.
@@ -169,5 +239,26 @@ mod tests {
         assert!(s.observe(TimeUs(600_000), true, true, 0.01, 0.0));
         assert_eq!(s.mode(), FlightMode::Disarmed);
         assert_eq!(s.completed_flights(), 1);
+    }
+
+    #[test]
+    fn idle_disarms_after_its_timeout_only_in_idle() {
+        let mut s = Supervisor::new(SupervisorConfig::default());
+        s.enter(FlightMode::Idle, TimeUs(1_000_000));
+        assert!(!s.observe_idle(TimeUs(10_999_999)));
+        assert!(s.observe_idle(TimeUs(11_000_000)));
+        assert_eq!(s.mode(), FlightMode::Disarmed);
+        s.enter(FlightMode::Hold, TimeUs(0));
+        assert!(!s.observe_idle(TimeUs(100_000_000)));
+    }
+
+    #[test]
+    fn a_plan_in_the_air_never_counts_as_landed() {
+        let mut s = Supervisor::new(SupervisorConfig::default());
+        s.enter(FlightMode::Hold, TimeUs(0));
+        for k in 0..100 {
+            assert!(!s.observe(TimeUs(k * 100_000), true, false, 0.0, 0.0));
+        }
+        assert_eq!(s.mode(), FlightMode::Hold);
     }
 }

@@ -71,6 +71,15 @@ impl PidRateController {
     pub fn gains(&self) -> &PidGains {
         &self.gains
     }
+
+    /// Replaces the gains, keeping the integrator; a new derivative cut-off restarts its filter.
+    pub fn set_gains(&mut self, gains: PidGains) {
+        if gains.derivative_cutoff_hz != self.gains.derivative_cutoff_hz {
+            self.rate_filter = LowPass3::new(gains.derivative_cutoff_hz);
+            self.last_filtered = None;
+        }
+        self.gains = gains;
+    }
 }
 
 impl InnerController for PidRateController {

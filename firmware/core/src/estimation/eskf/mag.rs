@@ -30,9 +30,7 @@ pub fn heading_rad(v_world: &Vector3<f32>, min_norm: f32) -> Option<f32> {
 }
 
 /// An angle wrapped to `(−π, π]`.
-pub fn wrap_pi(a: f32) -> f32 {
-    libm::atan2f(libm::sinf(a), libm::cosf(a))
-}
+pub use crate::math::wrap_angle_rad as wrap_pi;
 
 /// The yaw that makes `tilt` (a yaw-free attitude) see `field_body_gauss` point along the world
 /// field: `q = Rz(yaw) ⊗ tilt`. `None` when the heading is undefined.

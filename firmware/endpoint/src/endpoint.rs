@@ -1,0 +1,684 @@
+//! [`Endpoint`]: the vehicle's MAVLink side, sans-IO. The host pushes each received message into
+//! [`Endpoint::handle`] and calls [`Endpoint::poll`] every tick; both hand the messages to send to
+//! a sink, which the host encodes (one sequence for all links) and writes to every link.
+//!
+//! Services: heartbeat (1 Hz), AUTOPILOT_VERSION on request, SYS_STATUS, STATUSTEXT for every
+//! refusal, the parameter protocol ([`crate::services::params`]), commands with COMMAND_ACK
+//! ([`Endpoint::command`]), telemetry streams ([`crate::services::streams`]) and the trajectory
+//! upload ([`crate::services::upload`]).
+
+use crate::modes;
+use crate::services::command_cache::CommandCache;
+use crate::services::params::{ParamList, name_of, value_of};
+use crate::services::status_text::{StatusTexts, text};
+use crate::services::streams::{IntervalRefused, Streams};
+use crate::services::upload::{NO_SEGMENT, Peer, UploadConfig, UploadEvent, UploadReceiver};
+use crate::telemetry::{self, LoadedInfo};
+use crate::vehicle::{Applied, Vehicle};
+use cyb_core::supervisor::FlightMode;
+use cyb_core::time::TimeUs;
+use cyb_core::variants::{InnerKind, OuterKind};
+use cyb_params::{ParamId, SetRefused};
+use cyb_protocol::dialect::*;
+use cyb_protocol::{MavHeader, MavMessage, Message, MessageData};
+
+/// The force-disarm magic number of MAV_CMD_COMPONENT_ARM_DISARM's param2.
+pub const FORCE_DISARM_MAGIC: f32 = 21196.0;
+
+/// The endpoint's identity and pacing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EndpointConfig {
+    /// Our system id.
+    pub system_id: u8,
+    /// Our component id.
+    pub component_id: u8,
+    /// Interval between PARAM_VALUEs of a full download [µs].
+    pub param_list_interval_us: u64,
+    /// Upload timing.
+    pub upload: UploadConfig,
+}
+
+impl Default for EndpointConfig {
+    fn default() -> Self {
+        Self { system_id: 1, component_id: 1, param_list_interval_us: 1000, upload: UploadConfig::default() }
+    }
+}
+
+/// The streams and their default intervals [µs] (0 = off until requested).
+pub const DEFAULT_STREAMS: [(u32, u64); 13] = [
+    (HEARTBEAT_DATA::ID, 1_000_000),
+    (SYS_STATUS_DATA::ID, 1_000_000),
+    (EXTENDED_SYS_STATE_DATA::ID, 1_000_000),
+    (CURRENT_MODE_DATA::ID, 1_000_000),
+    (ATTITUDE_QUATERNION_DATA::ID, 20_000),
+    (LOCAL_POSITION_NED_DATA::ID, 33_333),
+    (ODOMETRY_DATA::ID, 33_333),
+    (HIGHRES_IMU_DATA::ID, 20_000),
+    (ESC_STATUS_DATA::ID, 100_000),
+    (ACTUATOR_OUTPUT_STATUS_DATA::ID, 100_000),
+    (CYB_CONTROLLER_STATUS_DATA::ID, 50_000),
+    (CYB_ESTIMATOR_STATUS_DATA::ID, 200_000),
+    (CYB_TRAJECTORY_PROGRESS_DATA::ID, 200_000),
+];
+
+/// Counters of what the endpoint did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EndpointCounters {
+    /// Messages handled.
+    pub handled: u32,
+    /// Messages for another system or component.
+    pub not_for_us: u32,
+    /// Commands answered from the repeat cache.
+    pub repeated_commands: u32,
+    /// Parameter sets refused.
+    pub param_refusals: u32,
+    /// Uploads accepted.
+    pub uploads_accepted: u32,
+}
+
+/// The vehicle's MAVLink endpoint (module docs).
+pub struct Endpoint {
+    config: EndpointConfig,
+    streams: Streams,
+    param_list: ParamList,
+    upload: UploadReceiver,
+    texts: StatusTexts,
+    commands: CommandCache,
+    loaded: LoadedInfo,
+    /// The loaded trajectory was flown to its end since it was loaded.
+    finished: bool,
+    last_mode: FlightMode,
+    last_fallbacks: u32,
+    fallback_active: bool,
+    pending: heapless::Deque<u32, 8>,
+    counters: EndpointCounters,
+}
+
+type Out<'a> = &'a mut dyn FnMut(&MavMessage);
+
+impl Endpoint {
+    /// An endpoint with `config`.
+    pub fn new(config: EndpointConfig) -> Self {
+        Self {
+            config,
+            streams: Streams::new(&DEFAULT_STREAMS),
+            param_list: ParamList::new(config.param_list_interval_us),
+            upload: UploadReceiver::new(config.upload),
+            texts: StatusTexts::default(),
+            commands: CommandCache::default(),
+            loaded: LoadedInfo::default(),
+            finished: false,
+            last_mode: FlightMode::Disarmed,
+            last_fallbacks: 0,
+            fallback_active: false,
+            pending: heapless::Deque::new(),
+            counters: EndpointCounters::default(),
+        }
+    }
+
+    /// What the endpoint did so far.
+    pub fn counters(&self) -> EndpointCounters {
+        self.counters
+    }
+
+    /// Queues a STATUSTEXT.
+    pub fn say(&mut self, severity: MavSeverity, args: core::fmt::Arguments<'_>) {
+        self.texts.push(severity, text(args));
+    }
+
+    fn for_us(&self, system: u8, component: u8) -> bool {
+        (system == 0 || system == self.config.system_id)
+            && (component == 0 || component == self.config.component_id)
+    }
+
+    /// Handles one received message.
+    pub fn handle(
+        &mut self,
+        now: TimeUs,
+        header: &MavHeader,
+        msg: &MavMessage,
+        v: &mut Vehicle,
+        out: Out<'_>,
+    ) {
+        if let (Some(s), c) = (msg.target_system_id(), msg.target_component_id())
+            && !self.for_us(s, c.unwrap_or(0))
+        {
+            self.counters.not_for_us = self.counters.not_for_us.saturating_add(1);
+            return;
+        }
+        self.counters.handled = self.counters.handled.saturating_add(1);
+        let peer = Peer { system: header.system_id as u8, component: header.component_id };
+        match msg {
+            MavMessage::PARAM_REQUEST_LIST(_) => self.param_list.start(now),
+            MavMessage::PARAM_REQUEST_READ(m) => {
+                let id = if m.param_index >= 0 {
+                    ParamId::from_index(m.param_index as usize)
+                } else {
+                    ParamId::from_name(name_of(&m.param_id))
+                };
+                match id {
+                    Some(id) => out(&MavMessage::PARAM_VALUE(value_of(v.params(), id))),
+                    None => self.say(
+                        MavSeverity::MAV_SEVERITY_WARNING,
+                        format_args!("param read: no '{}' / index {}", name_of(&m.param_id), m.param_index),
+                    ),
+                }
+            }
+            MavMessage::PARAM_SET(m) => self.param_set(name_of(&m.param_id), m.param_value, v, out),
+            MavMessage::COMMAND_LONG(m) => {
+                let p = [m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7];
+                self.command_with_ack(now, peer, m.command, &p, v, out);
+            }
+            MavMessage::COMMAND_INT(m) => {
+                let p = [m.param1, m.param2, m.param3, m.param4, m.x as f32, m.y as f32, m.z];
+                self.command_with_ack(now, peer, m.command, &p, v, out);
+            }
+            MavMessage::CYB_TRAJECTORY_BEGIN(m) => {
+                let busy = v.stack().mode() == FlightMode::Trajectory;
+                let mut events = heapless::Vec::<UploadEvent, 2>::new();
+                self.upload.on_begin(now, peer, m, busy, &mut |e| {
+                    let _ = events.push(e);
+                });
+                for e in events {
+                    self.upload_event(e, v, now, out);
+                }
+            }
+            MavMessage::CYB_TRAJECTORY_SEGMENT(m) => {
+                let mut events = heapless::Vec::<UploadEvent, 2>::new();
+                self.upload.on_segment(now, peer, m, &mut |e| {
+                    let _ = events.push(e);
+                });
+                for e in events {
+                    self.upload_event(e, v, now, out);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn param_set(&mut self, name: &str, value: f32, v: &mut Vehicle, out: Out<'_>) {
+        match v.params_mut().set_by_name(name, value) {
+            Ok(outcome) => {
+                if let Some(id) = ParamId::from_name(name) {
+                    out(&MavMessage::PARAM_VALUE(value_of(v.params(), id)));
+                    if matches!(outcome, cyb_params::SetOutcome::ChangedAtReboot { .. }) {
+                        self.say(
+                            MavSeverity::MAV_SEVERITY_NOTICE,
+                            format_args!("{name}: takes effect after a reboot"),
+                        );
+                    }
+                }
+            }
+            Err(refused) => {
+                self.counters.param_refusals = self.counters.param_refusals.saturating_add(1);
+                // The current value is echoed so the sender sees the set did not take.
+                if let Some(id) = ParamId::from_name(name) {
+                    out(&MavMessage::PARAM_VALUE(value_of(v.params(), id)));
+                }
+                let severity = match refused {
+                    SetRefused::UnknownName(_) | SetRefused::UnknownIndex(_) => {
+                        MavSeverity::MAV_SEVERITY_WARNING
+                    }
+                    _ => MavSeverity::MAV_SEVERITY_ERROR,
+                };
+                self.say(severity, format_args!("{refused}"));
+            }
+        }
+    }
+
+    fn upload_event(&mut self, e: UploadEvent, v: &mut Vehicle, now: TimeUs, out: Out<'_>) {
+        let (sys, comp) = (self.config.system_id, self.config.component_id);
+        let _ = (sys, comp, now);
+        match e {
+            UploadEvent::Request { to, id, seq } => {
+                out(&MavMessage::CYB_TRAJECTORY_REQUEST_SEGMENT(CYB_TRAJECTORY_REQUEST_SEGMENT_DATA {
+                    target_system: to.system,
+                    target_component: to.component,
+                    trajectory_id: id,
+                    seq,
+                }))
+            }
+            UploadEvent::Ack { to, id, result, failed_segment, crc32 } => {
+                if result != CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED {
+                    self.say_upload_refusal(id, result, failed_segment);
+                }
+                out(&MavMessage::CYB_TRAJECTORY_ACK(CYB_TRAJECTORY_ACK_DATA {
+                    target_system: to.system,
+                    target_component: to.component,
+                    trajectory_id: id,
+                    result,
+                    failed_segment,
+                    crc32,
+                }))
+            }
+            UploadEvent::Complete { id, crc32 } => {
+                let verdict = match v.check_feasible(self.upload.staged()) {
+                    Err(inf) => {
+                        self.say(
+                            MavSeverity::MAV_SEVERITY_ERROR,
+                            format_args!("traj {id} infeasible: {inf}"),
+                        );
+                        (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_INFEASIBLE, inf.segment as u16)
+                    }
+                    Ok(()) => match v.stack_mut().load_trajectory(self.upload.staged()) {
+                        Ok(()) => {
+                            self.loaded = LoadedInfo { id, crc32 };
+                            self.finished = false;
+                            self.counters.uploads_accepted = self.counters.uploads_accepted.saturating_add(1);
+                            (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT)
+                        }
+                        Err(_) => (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_BUSY, NO_SEGMENT),
+                    },
+                };
+                let start = self.upload.staged_flags()
+                    & CybTrajectoryFlags::CYB_TRAJECTORY_FLAGS_START_ON_ACCEPT.bits()
+                    != 0;
+                if let Some(ack) = self.upload.finish(verdict.0, verdict.1) {
+                    self.upload_event(ack, v, now, out);
+                }
+                if start && verdict.0 == CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED {
+                    self.run_command(now, MavCmd::MAV_CMD_MISSION_START, &[0.0; 7], v, out);
+                }
+            }
+        }
+    }
+
+    fn say_upload_refusal(&mut self, id: u32, result: CybTrajectoryResult, failed: u16) {
+        let why = match result {
+            CybTrajectoryResult::CYB_TRAJECTORY_RESULT_CRC_MISMATCH => "CRC mismatch, old trajectory kept",
+            CybTrajectoryResult::CYB_TRAJECTORY_RESULT_TOO_MANY_SEGMENTS => "too many segments (max 128)",
+            CybTrajectoryResult::CYB_TRAJECTORY_RESULT_BUSY => "busy: flying a trajectory",
+            CybTrajectoryResult::CYB_TRAJECTORY_RESULT_INVALID => "invalid segment",
+            CybTrajectoryResult::CYB_TRAJECTORY_RESULT_CANCELLED => "cancelled",
+            _ => return,
+        };
+        if failed == NO_SEGMENT {
+            self.say(MavSeverity::MAV_SEVERITY_WARNING, format_args!("traj {id}: {why}"));
+        } else {
+            self.say(MavSeverity::MAV_SEVERITY_WARNING, format_args!("traj {id}: {why} (seg {failed})"));
+        }
+    }
+
+    fn command_with_ack(
+        &mut self,
+        now: TimeUs,
+        peer: Peer,
+        cmd: MavCmd,
+        p: &[f32; 7],
+        v: &mut Vehicle,
+        out: Out<'_>,
+    ) {
+        let sender = (peer.system, peer.component);
+        let result = match self.commands.repeat_of(now, sender, cmd, p) {
+            Some(r) => {
+                self.counters.repeated_commands = self.counters.repeated_commands.saturating_add(1);
+                r
+            }
+            None => {
+                let r = self.run_command(now, cmd, p, v, out);
+                self.commands.remember(now, sender, cmd, p, r);
+                r
+            }
+        };
+        out(&MavMessage::COMMAND_ACK(COMMAND_ACK_DATA {
+            command: cmd,
+            result,
+            progress: 0,
+            result_param2: 0,
+            target_system: peer.system,
+            target_component: peer.component,
+        }));
+    }
+
+    /// Executes one command and returns its result; refusals are explained by STATUSTEXT.
+    /// (GET_MESSAGE_INTERVAL and REQUEST_AUTOPILOT_CAPABILITIES are superseded by REQUEST_MESSAGE
+    /// but still sent by stock ground stations, so both are served.)
+    #[allow(deprecated)]
+    pub fn run_command(
+        &mut self,
+        now: TimeUs,
+        cmd: MavCmd,
+        p: &[f32; 7],
+        v: &mut Vehicle,
+        out: Out<'_>,
+    ) -> MavResult {
+        use MavResult as R;
+        let denied = |e: &mut Self, what: &str, why: &dyn core::fmt::Display| {
+            e.say(MavSeverity::MAV_SEVERITY_WARNING, format_args!("{what} denied: {why}"));
+            R::MAV_RESULT_DENIED
+        };
+        match cmd {
+            MavCmd::MAV_CMD_COMPONENT_ARM_DISARM => {
+                if p[0] > 0.5 {
+                    match v.stack_mut().arm(now) {
+                        Ok(()) => R::MAV_RESULT_ACCEPTED,
+                        Err(r) => denied(self, "arm", &r),
+                    }
+                } else {
+                    let force = (p[1] - FORCE_DISARM_MAGIC).abs() < 0.5;
+                    match v.stack_mut().disarm(now, force) {
+                        Ok(()) => R::MAV_RESULT_ACCEPTED,
+                        Err(r) => denied(self, "disarm", &r),
+                    }
+                }
+            }
+            MavCmd::MAV_CMD_NAV_TAKEOFF => {
+                let h = (p[6].is_finite() && p[6] > 0.0).then_some(p[6]);
+                match v.stack_mut().takeoff(now, h) {
+                    Ok(()) => R::MAV_RESULT_ACCEPTED,
+                    Err(r) => denied(self, "takeoff", &r),
+                }
+            }
+            MavCmd::MAV_CMD_NAV_LAND => match v.stack_mut().land(now) {
+                Ok(()) => R::MAV_RESULT_ACCEPTED,
+                Err(r) => denied(self, "land", &r),
+            },
+            MavCmd::MAV_CMD_MISSION_START => match v.stack_mut().start_trajectory(now) {
+                Ok(()) => R::MAV_RESULT_ACCEPTED,
+                Err(r) => denied(self, "start", &r),
+            },
+            MavCmd::MAV_CMD_DO_PAUSE_CONTINUE => {
+                let r =
+                    if p[0] < 0.5 { v.stack_mut().hold(now) } else { v.stack_mut().start_trajectory(now) };
+                match r {
+                    Ok(()) => R::MAV_RESULT_ACCEPTED,
+                    Err(r) => denied(self, if p[0] < 0.5 { "hold" } else { "continue" }, &r),
+                }
+            }
+            MavCmd::MAV_CMD_DO_FLIGHTTERMINATION => {
+                if p[0] > 0.5 {
+                    v.stack_mut().kill(now);
+                    self.say(
+                        MavSeverity::MAV_SEVERITY_CRITICAL,
+                        format_args!("flight terminated: motors stopped"),
+                    );
+                }
+                R::MAV_RESULT_ACCEPTED
+            }
+            MavCmd::MAV_CMD_DO_SET_STANDARD_MODE => {
+                let Some(std) = num_traits::FromPrimitive::from_u32(p[0] as u32) else {
+                    return denied(self, "mode", &"unknown standard mode");
+                };
+                match modes::from_standard(std) {
+                    Some(m) => self.set_mode(now, m, v),
+                    None => {
+                        self.say(
+                            MavSeverity::MAV_SEVERITY_WARNING,
+                            format_args!("mode {}: not supported", p[0]),
+                        );
+                        R::MAV_RESULT_UNSUPPORTED
+                    }
+                }
+            }
+            MavCmd::MAV_CMD_DO_SET_MODE => match modes::from_custom(p[1] as u32) {
+                Some(m) => self.set_mode(now, m, v),
+                None => denied(self, "mode", &"unknown custom mode"),
+            },
+            MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL => match self.streams.set_interval(now, p[0] as u32, p[1]) {
+                Ok(()) => R::MAV_RESULT_ACCEPTED,
+                Err(IntervalRefused::Unsupported) => {
+                    self.say(
+                        MavSeverity::MAV_SEVERITY_WARNING,
+                        format_args!("msg {} is not streamed", p[0] as u32),
+                    );
+                    R::MAV_RESULT_UNSUPPORTED
+                }
+                Err(IntervalRefused::TooFast) => denied(self, "interval", &"below 1000 us"),
+            },
+            MavCmd::MAV_CMD_GET_MESSAGE_INTERVAL => match self.streams.interval_us(p[0] as u32) {
+                Some(us) => {
+                    let interval_us = if us == 0 { -1 } else { us.min(i32::MAX as u64) as i32 };
+                    out(&MavMessage::MESSAGE_INTERVAL(MESSAGE_INTERVAL_DATA {
+                        interval_us,
+                        message_id: p[0] as u16,
+                    }));
+                    R::MAV_RESULT_ACCEPTED
+                }
+                None => {
+                    out(&MavMessage::MESSAGE_INTERVAL(MESSAGE_INTERVAL_DATA {
+                        interval_us: 0,
+                        message_id: p[0] as u16,
+                    }));
+                    R::MAV_RESULT_ACCEPTED
+                }
+            },
+            MavCmd::MAV_CMD_REQUEST_MESSAGE => match self.message(p[0] as u32, now, v) {
+                Some(m) => {
+                    self.emit_message(m, p[0] as u32, v, out);
+                    R::MAV_RESULT_ACCEPTED
+                }
+                None => {
+                    self.say(
+                        MavSeverity::MAV_SEVERITY_WARNING,
+                        format_args!("msg {} cannot be requested", p[0] as u32),
+                    );
+                    R::MAV_RESULT_UNSUPPORTED
+                }
+            },
+            MavCmd::MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES => {
+                out(&telemetry::autopilot_version());
+                R::MAV_RESULT_ACCEPTED
+            }
+            MavCmd::MAV_CMD_CYB_SELECT_CONTROLLER => self.select_controller(p, v),
+            _ => R::MAV_RESULT_UNSUPPORTED,
+        }
+    }
+
+    fn set_mode(&mut self, now: TimeUs, mode: FlightMode, v: &mut Vehicle) -> MavResult {
+        let s = v.stack_mut();
+        let r = match mode {
+            FlightMode::Takeoff => s.takeoff(now, None),
+            FlightMode::Hold => s.hold(now),
+            FlightMode::Trajectory => s.start_trajectory(now),
+            FlightMode::Land => s.land(now),
+            FlightMode::Disarmed | FlightMode::Idle => {
+                self.say(
+                    MavSeverity::MAV_SEVERITY_WARNING,
+                    format_args!("mode {}: use arm/disarm", mode.name()),
+                );
+                return MavResult::MAV_RESULT_DENIED;
+            }
+        };
+        match r {
+            Ok(()) => MavResult::MAV_RESULT_ACCEPTED,
+            Err(why) => {
+                self.say(MavSeverity::MAV_SEVERITY_WARNING, format_args!("{} denied: {why}", mode.name()));
+                MavResult::MAV_RESULT_DENIED
+            }
+        }
+    }
+
+    /// MAV_CMD_CYB_SELECT_CONTROLLER, through the CTL_OUTER / CTL_INNER parameters, so the table
+    /// and the stack agree; applied at the next tick.
+    fn select_controller(&mut self, p: &[f32; 7], v: &mut Vehicle) -> MavResult {
+        let pick =
+            |x: f32, all: &[&'static str], compiled: &dyn Fn(usize) -> bool| -> Result<Option<usize>, ()> {
+                if x < -0.5 {
+                    return Ok(None);
+                }
+                let i = x as usize;
+                if (x - i as f32).abs() > 1e-3 || i >= all.len() || !compiled(i) {
+                    return Err(());
+                }
+                Ok(Some(i))
+            };
+        let outer = pick(p[0], &cyb_params::choices::OUTER_LABELS, &|i| OuterKind::ALL[i].is_compiled());
+        let inner = pick(p[1], &cyb_params::choices::INNER_LABELS, &|i| InnerKind::ALL[i].is_compiled());
+        let (Ok(outer), Ok(inner)) = (outer, inner) else {
+            self.say(
+                MavSeverity::MAV_SEVERITY_WARNING,
+                format_args!("select {}/{}: not compiled in", p[0], p[1]),
+            );
+            return MavResult::MAV_RESULT_DENIED;
+        };
+        let table = v.params_mut();
+        for (id, value) in [(ParamId::CtlOuter, outer), (ParamId::CtlInner, inner)] {
+            if let Some(i) = value
+                && let Err(e) = table.set(id, i as f32)
+            {
+                self.say(MavSeverity::MAV_SEVERITY_WARNING, format_args!("{e}"));
+                return MavResult::MAV_RESULT_DENIED;
+            }
+        }
+        match v.apply_params() {
+            Applied::Refused(what) => {
+                self.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("select refused: {what}"));
+                MavResult::MAV_RESULT_FAILED
+            }
+            _ => {
+                let sel = v.stack().selection();
+                self.say(
+                    MavSeverity::MAV_SEVERITY_INFO,
+                    format_args!("controllers: {} / {}", sel.outer.name(), sel.inner.name()),
+                );
+                MavResult::MAV_RESULT_ACCEPTED
+            }
+        }
+    }
+
+    /// The message `id` as it would be sent now, for streams and MAV_CMD_REQUEST_MESSAGE.
+    fn message(&self, id: u32, now: TimeUs, v: &Vehicle) -> Option<MavMessage> {
+        Some(match id {
+            HEARTBEAT_DATA::ID => telemetry::heartbeat(v),
+            SYS_STATUS_DATA::ID => telemetry::sys_status(v, 0),
+            EXTENDED_SYS_STATE_DATA::ID => telemetry::extended_sys_state(v),
+            CURRENT_MODE_DATA::ID => {
+                let mode = v.stack().mode();
+                MavMessage::CURRENT_MODE(CURRENT_MODE_DATA {
+                    custom_mode: modes::custom_mode(mode),
+                    intended_custom_mode: modes::custom_mode(mode),
+                    standard_mode: modes::standard_mode(mode),
+                })
+            }
+            ATTITUDE_QUATERNION_DATA::ID => telemetry::attitude_quaternion(v, now)?,
+            LOCAL_POSITION_NED_DATA::ID => telemetry::local_position_ned(v, now)?,
+            ODOMETRY_DATA::ID => telemetry::odometry(v)?,
+            HIGHRES_IMU_DATA::ID => telemetry::highres_imu(v),
+            ESC_STATUS_DATA::ID => telemetry::esc_status(v, now),
+            ACTUATOR_OUTPUT_STATUS_DATA::ID => telemetry::actuator_output_status(v, now),
+            CYB_CONTROLLER_STATUS_DATA::ID => telemetry::controller_status(v, now, self.fallback_active),
+            CYB_ESTIMATOR_STATUS_DATA::ID => telemetry::estimator_status(v, now),
+            CYB_TRAJECTORY_PROGRESS_DATA::ID => {
+                telemetry::trajectory_progress(v, now, self.loaded, self.finished)
+            }
+            CYB_CONTROLLER_VARIANTS_DATA::ID => telemetry::controller_variants(v),
+            AUTOPILOT_VERSION_DATA::ID => telemetry::autopilot_version(),
+            // AVAILABLE_MODES is a sequence; see `emit_message`.
+            AVAILABLE_MODES_DATA::ID => self.available_mode(0),
+            _ => return None,
+        })
+    }
+
+    fn available_mode(&self, index: usize) -> MavMessage {
+        let selectable: [FlightMode; 4] =
+            [FlightMode::Takeoff, FlightMode::Hold, FlightMode::Trajectory, FlightMode::Land];
+        let m = selectable[index];
+        MavMessage::AVAILABLE_MODES(AVAILABLE_MODES_DATA {
+            custom_mode: modes::custom_mode(m),
+            properties: modes::properties(m),
+            number_modes: selectable.len() as u8,
+            mode_index: (index + 1) as u8,
+            standard_mode: modes::standard_mode(m),
+            mode_name: m.name().into(),
+        })
+    }
+
+    fn emit_message(&mut self, m: MavMessage, id: u32, _v: &Vehicle, out: Out<'_>) {
+        if id == AVAILABLE_MODES_DATA::ID {
+            for i in 0..4 {
+                out(&self.available_mode(i));
+            }
+        } else {
+            out(&m);
+        }
+    }
+
+    /// Work due at `now`: the parameter download, upload retries, streams, STATUSTEXTs, and the
+    /// notices of automatic decisions (mode changes, controller fallbacks).
+    pub fn poll(&mut self, now: TimeUs, v: &Vehicle, out: Out<'_>) {
+        self.observe(v);
+        if let Some(id) = self.param_list.poll(now) {
+            out(&MavMessage::PARAM_VALUE(value_of(v.params(), id)));
+        }
+        let mut events = heapless::Vec::<UploadEvent, 2>::new();
+        self.upload.poll(now, &mut |e| {
+            let _ = events.push(e);
+        });
+        for e in events {
+            // Retries and give-ups only: neither needs the vehicle mutably.
+            if let UploadEvent::Request { .. } | UploadEvent::Ack { .. } = e {
+                self.upload_event_readonly(e, out);
+            }
+        }
+        let mut due = heapless::Vec::<u32, 16>::new();
+        self.streams.due(now, |id| {
+            let _ = due.push(id);
+        });
+        while let Some(id) = self.pending.pop_front() {
+            let _ = due.push(id);
+        }
+        for id in due {
+            if let Some(m) = self.message(id, now, v) {
+                out(&m);
+            }
+        }
+        if let Some((severity, t)) = self.texts.pop() {
+            out(&MavMessage::STATUSTEXT(STATUSTEXT_DATA {
+                severity,
+                text: t.as_str().into(),
+                id: 0,
+                chunk_seq: 0,
+            }));
+        }
+    }
+
+    fn upload_event_readonly(&mut self, e: UploadEvent, out: Out<'_>) {
+        match e {
+            UploadEvent::Request { to, id, seq } => {
+                out(&MavMessage::CYB_TRAJECTORY_REQUEST_SEGMENT(CYB_TRAJECTORY_REQUEST_SEGMENT_DATA {
+                    target_system: to.system,
+                    target_component: to.component,
+                    trajectory_id: id,
+                    seq,
+                }))
+            }
+            UploadEvent::Ack { to, id, result, failed_segment, crc32 } => {
+                self.say_upload_refusal(id, result, failed_segment);
+                out(&MavMessage::CYB_TRAJECTORY_ACK(CYB_TRAJECTORY_ACK_DATA {
+                    target_system: to.system,
+                    target_component: to.component,
+                    trajectory_id: id,
+                    result,
+                    failed_segment,
+                    crc32,
+                }))
+            }
+            UploadEvent::Complete { .. } => {}
+        }
+    }
+
+    /// Notices what changed by itself since the last poll.
+    fn observe(&mut self, v: &Vehicle) {
+        let mode = v.stack().mode();
+        if mode != self.last_mode {
+            if self.last_mode == FlightMode::Trajectory && mode != FlightMode::Trajectory {
+                self.finished = v.stack().plan_progress().0 == cyb_core::scheduler::ActivePlan::Onboard
+                    || mode == FlightMode::Disarmed;
+            }
+            self.say(MavSeverity::MAV_SEVERITY_INFO, format_args!("mode: {}", mode.name()));
+            let _ = self.pending.push_back(HEARTBEAT_DATA::ID);
+            let _ = self.pending.push_back(CURRENT_MODE_DATA::ID);
+            self.last_mode = mode;
+        }
+        let fb = v.stack().counters().outer_fallbacks;
+        let active = fb > self.last_fallbacks;
+        if active && !self.fallback_active {
+            self.say(
+                MavSeverity::MAV_SEVERITY_CRITICAL,
+                format_args!("{} failed: flying the geometric fallback", v.stack().selection().outer.name()),
+            );
+        }
+        self.fallback_active = active;
+        self.last_fallbacks = fb;
+    }
+}

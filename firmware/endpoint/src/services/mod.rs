@@ -1,0 +1,9 @@
+//! One state machine per microservice.
+
+pub mod command_cache;
+pub mod params;
+pub mod status_text;
+pub mod streams;
+pub mod upload;
+#[cfg(test)]
+mod upload_tests;

@@ -1,0 +1,214 @@
+//! The upload state machine against lost, duplicated and reordered packets.
+
+use super::upload::*;
+use cyb_core::frames::Vec3;
+use cyb_core::graph::Trajectory;
+use cyb_core::time::TimeUs;
+use cyb_core::trajectory::PolySegment;
+use cyb_protocol::dialect::{
+    CYB_TRAJECTORY_BEGIN_DATA, CYB_TRAJECTORY_SEGMENT_DATA, CybTrajectoryFlags, CybTrajectoryResult as R,
+};
+use cyb_protocol::trajectory_wire::{WireSegment, crc32_of};
+use std::vec::Vec;
+
+const GCS: Peer = Peer { system: 255, component: 190 };
+
+fn segments(n: usize) -> Vec<WireSegment> {
+    (0..n)
+        .map(|i| {
+            WireSegment::from_segment(&PolySegment::hold(Vec3::new(i as f32, 0.0, 1.0), 0.0, 1.0 + i as f32))
+        })
+        .collect()
+}
+
+fn begin(id: u32, segs: &[WireSegment]) -> CYB_TRAJECTORY_BEGIN_DATA {
+    CYB_TRAJECTORY_BEGIN_DATA {
+        target_system: 1,
+        target_component: 1,
+        trajectory_id: id,
+        segment_count: segs.len() as u16,
+        crc32: crc32_of(segs.iter().copied()),
+        flags: CybTrajectoryFlags::empty(),
+    }
+}
+
+fn seg(id: u32, segs: &[WireSegment], i: u16) -> CYB_TRAJECTORY_SEGMENT_DATA {
+    segs[i as usize].to_message(1, 1, id, i)
+}
+
+struct Rx {
+    r: UploadReceiver,
+    events: Vec<UploadEvent>,
+}
+
+impl Rx {
+    fn new() -> Self {
+        Self { r: UploadReceiver::new(UploadConfig::default()), events: Vec::new() }
+    }
+    fn begin(&mut self, t: u64, m: &CYB_TRAJECTORY_BEGIN_DATA, busy: bool) -> Vec<UploadEvent> {
+        let mut ev = Vec::new();
+        self.r.on_begin(TimeUs(t), GCS, m, busy, &mut |e| ev.push(e));
+        self.events.extend(ev.iter().copied());
+        ev
+    }
+    fn seg(&mut self, t: u64, m: &CYB_TRAJECTORY_SEGMENT_DATA) -> Vec<UploadEvent> {
+        let mut ev = Vec::new();
+        self.r.on_segment(TimeUs(t), GCS, m, &mut |e| ev.push(e));
+        ev
+    }
+    fn poll(&mut self, t: u64) -> Vec<UploadEvent> {
+        let mut ev = Vec::new();
+        self.r.poll(TimeUs(t), &mut |e| ev.push(e));
+        ev
+    }
+}
+
+fn request(seq: u16) -> UploadEvent {
+    UploadEvent::Request { to: GCS, id: 7, seq }
+}
+
+fn result_of(events: &[UploadEvent]) -> Option<R> {
+    events.iter().find_map(|e| match e {
+        UploadEvent::Ack { result, .. } => Some(*result),
+        _ => None,
+    })
+}
+
+#[test]
+fn a_clean_upload_requests_each_segment_then_completes() {
+    let s = segments(4);
+    let mut rx = Rx::new();
+    assert_eq!(rx.begin(0, &begin(7, &s), false), [request(0)]);
+    for i in 0..3 {
+        assert_eq!(rx.seg(1000, &seg(7, &s, i)), [request(i + 1)]);
+    }
+    let done = rx.seg(2000, &seg(7, &s, 3));
+    assert!(matches!(done[..], [UploadEvent::Complete { id: 7, .. }]), "{done:?}");
+    assert_eq!(rx.r.staged().len(), 4);
+    assert_eq!(rx.r.staged().duration_s(), 1.0 + 2.0 + 3.0 + 4.0);
+    let ack = rx.r.finish(R::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT).unwrap();
+    assert_eq!(result_of(&[ack]), Some(R::CYB_TRAJECTORY_RESULT_ACCEPTED));
+    assert!(!rx.r.in_progress());
+}
+
+#[test]
+fn duplicated_and_reordered_segments_are_ignored_and_the_wanted_one_asked_again() {
+    let s = segments(3);
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    rx.seg(10, &seg(7, &s, 0));
+    assert_eq!(rx.seg(20, &seg(7, &s, 0)), [request(1)], "duplicate");
+    assert_eq!(rx.seg(30, &seg(7, &s, 2)), [request(1)], "out of order");
+    rx.seg(40, &seg(7, &s, 1));
+    let done = rx.seg(50, &seg(7, &s, 2));
+    assert!(matches!(done[..], [UploadEvent::Complete { .. }]));
+    assert_eq!(rx.r.ignored_segments(), 2);
+    // The staged copy is exactly what was sent, in order.
+    for (i, sent) in s.iter().enumerate() {
+        assert_eq!(rx.r.staged().segment(i).unwrap().duration_s, sent.duration_s);
+    }
+}
+
+#[test]
+fn a_lost_segment_is_asked_for_again_until_the_retries_run_out() {
+    let s = segments(2);
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    assert!(rx.poll(249_999).is_empty(), "not yet");
+    assert_eq!(rx.poll(250_000), [request(0)]);
+    for k in 2..=5 {
+        assert_eq!(rx.poll(k * 250_000), [request(0)]);
+    }
+    let gave_up = rx.poll(6 * 250_000);
+    assert_eq!(result_of(&gave_up), Some(R::CYB_TRAJECTORY_RESULT_CANCELLED));
+    assert!(!rx.r.in_progress());
+}
+
+#[test]
+fn a_retry_that_arrives_recovers_the_upload() {
+    let s = segments(2);
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    rx.seg(1000, &seg(7, &s, 0));
+    // Segment 1 is lost once; the request is repeated and the resend arrives.
+    assert_eq!(rx.poll(251_000), [request(1)]);
+    assert!(matches!(rx.seg(260_000, &seg(7, &s, 1))[..], [UploadEvent::Complete { .. }]));
+}
+
+#[test]
+fn a_wrong_crc_is_refused_and_reports_the_crc_received() {
+    let s = segments(2);
+    let mut m = begin(7, &s);
+    m.crc32 ^= 1;
+    let mut rx = Rx::new();
+    rx.begin(0, &m, false);
+    rx.seg(1, &seg(7, &s, 0));
+    let ev = rx.seg(2, &seg(7, &s, 1));
+    assert_eq!(result_of(&ev), Some(R::CYB_TRAJECTORY_RESULT_CRC_MISMATCH));
+    let UploadEvent::Ack { crc32, .. } = ev[0] else { panic!() };
+    assert_eq!(crc32, crc32_of(s.iter().copied()));
+}
+
+#[test]
+fn refusals_at_begin() {
+    let s = segments(2);
+    let mut rx = Rx::new();
+    assert_eq!(result_of(&rx.begin(0, &begin(7, &s), true)), Some(R::CYB_TRAJECTORY_RESULT_BUSY));
+    assert_eq!(result_of(&rx.begin(0, &begin(7, &[]), false)), Some(R::CYB_TRAJECTORY_RESULT_INVALID));
+    let mut big = begin(7, &s);
+    big.segment_count = (cyb_core::trajectory::MAX_SEGMENTS + 1) as u16;
+    assert_eq!(result_of(&rx.begin(0, &big, false)), Some(R::CYB_TRAJECTORY_RESULT_TOO_MANY_SEGMENTS));
+    assert!(!rx.r.in_progress());
+}
+
+#[test]
+fn a_non_finite_segment_is_invalid_and_named() {
+    let mut s = segments(3);
+    s[1].coeffs_ned[0][2] = f32::NAN;
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    rx.seg(1, &seg(7, &s, 0));
+    let ev = rx.seg(2, &seg(7, &s, 1));
+    assert!(matches!(
+        ev[..],
+        [UploadEvent::Ack { result: R::CYB_TRAJECTORY_RESULT_INVALID, failed_segment: 1, .. }]
+    ));
+}
+
+#[test]
+fn a_lost_ack_is_recovered_by_repeating_the_last_segment_or_the_begin() {
+    let s = segments(2);
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    rx.seg(1, &seg(7, &s, 0));
+    rx.seg(2, &seg(7, &s, 1));
+    rx.r.finish(R::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT);
+    assert_eq!(result_of(&rx.seg(3, &seg(7, &s, 1))), Some(R::CYB_TRAJECTORY_RESULT_ACCEPTED));
+    assert_eq!(result_of(&rx.begin(4, &begin(7, &s), false)), Some(R::CYB_TRAJECTORY_RESULT_ACCEPTED));
+    assert!(!rx.r.in_progress(), "a repeated BEGIN of a finished upload does not restart it");
+}
+
+#[test]
+fn a_repeated_begin_mid_upload_resends_the_request_and_a_new_one_cancels_the_old() {
+    let s = segments(3);
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    rx.seg(1, &seg(7, &s, 0));
+    assert_eq!(rx.begin(2, &begin(7, &s), false), [request(1)]);
+    let ev = rx.begin(3, &begin(8, &s), false);
+    assert_eq!(result_of(&ev), Some(R::CYB_TRAJECTORY_RESULT_CANCELLED));
+    assert_eq!(ev[1], UploadEvent::Request { to: GCS, id: 8, seq: 0 });
+    // Segments of the abandoned upload are ignored.
+    assert!(rx.seg(4, &seg(7, &s, 1)).is_empty());
+}
+
+#[test]
+fn the_sender_can_cancel() {
+    let s = segments(3);
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    let mut c = begin(7, &s);
+    c.flags = CybTrajectoryFlags::CYB_TRAJECTORY_FLAGS_CANCEL;
+    assert_eq!(result_of(&rx.begin(1, &c, false)), Some(R::CYB_TRAJECTORY_RESULT_CANCELLED));
+    assert!(!rx.r.in_progress());
+}

@@ -1,0 +1,111 @@
+//! [`Vehicle`]: the flight stack and its parameter table, as one thing the endpoint commands.
+//!
+//! The control loop applies the parameter table once per tick, atomically: [`Vehicle::tick`] takes a
+//! [`ParamSnapshot`](cyb_params::ParamSnapshot) and, when its version differs from the one last
+//! applied, retunes the stack from it (between solves and ticks, never inside one). A change the
+//! stack refuses is reported and the previous tuning stays.
+
+use cyb_core::scheduler::{FlightStack, StackError};
+use cyb_core::time::TimeUs;
+use cyb_core::trajectory::PiecewisePolynomial;
+use cyb_core::trajectory::feasibility::{FeasibilityLimits, Infeasible, check};
+use cyb_core::types::RotorCommands;
+use cyb_core::vehicle::VehicleParams;
+use cyb_params::{ParamId, ParamTable};
+
+/// What applying a new parameter version did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Applied {
+    /// Nothing new.
+    Unchanged,
+    /// The stack was retuned (and switched, when the controller selection changed).
+    Retuned,
+    /// The stack refused; the named field or variant kept its previous value.
+    Refused(&'static str),
+}
+
+/// The flight stack and its parameters (module docs).
+pub struct Vehicle {
+    params_vehicle: VehicleParams,
+    stack: FlightStack,
+    params: ParamTable,
+    applied_version: u32,
+}
+
+impl Vehicle {
+    /// A vehicle on `params` (whose defaults come from `vehicle`), with the controllers the table
+    /// selects.
+    pub fn new(vehicle: VehicleParams, params: ParamTable) -> Result<Self, StackError> {
+        let snap = params.snapshot();
+        // The table refuses sets that break the INDI configuration, so its snapshot always builds.
+        let config = snap.stack_config().map_err(|e| StackError::Refused(e.field))?;
+        let stack = FlightStack::new(vehicle, config, snap.selection())?;
+        Ok(Self { params_vehicle: vehicle, stack, applied_version: snap.version(), params })
+    }
+
+    /// Applies the parameter table if it changed since the last tick, then runs the stack.
+    pub fn tick(&mut self, now: TimeUs) -> (RotorCommands, Applied) {
+        let applied = self.apply_params();
+        (self.stack.tick(now), applied)
+    }
+
+    /// Applies the table now if its version is new (module docs).
+    pub fn apply_params(&mut self) -> Applied {
+        let snap = self.params.snapshot();
+        if snap.version() == self.applied_version {
+            return Applied::Unchanged;
+        }
+        self.applied_version = snap.version();
+        let config = match snap.stack_config() {
+            Ok(c) => c,
+            Err(e) => return Applied::Refused(e.field),
+        };
+        if let Err(field) = self.stack.retune(&config) {
+            return Applied::Refused(field);
+        }
+        let sel = snap.selection();
+        let now = self.stack.selection();
+        if (sel.outer, sel.inner) != (now.outer, now.inner)
+            && let Err(e) = self.stack.select(sel.outer, sel.inner)
+        {
+            return Applied::Refused(match e {
+                StackError::NotCompiled(n) | StackError::Refused(n) => n,
+                StackError::Allocation(_) => "allocation",
+            });
+        }
+        Applied::Retuned
+    }
+
+    /// The limits uploaded trajectories are checked against.
+    pub fn feasibility_limits(&self) -> FeasibilityLimits {
+        let snap = self.params.snapshot();
+        FeasibilityLimits {
+            thrust_fraction: snap.get(ParamId::TrjThrustFrac),
+            max_tilt_rad: snap.get(ParamId::TrjMaxTilt).to_radians(),
+            rate_fraction: snap.get(ParamId::TrjRateFrac),
+            ..FeasibilityLimits::default()
+        }
+    }
+
+    /// Checks `trajectory` against this vehicle's limits.
+    pub fn check_feasible(&self, trajectory: &PiecewisePolynomial) -> Result<(), Infeasible> {
+        check(trajectory, &self.params_vehicle, &self.feasibility_limits())
+    }
+
+    /// The flight stack.
+    pub fn stack(&self) -> &FlightStack {
+        &self.stack
+    }
+    /// The flight stack, for sensor input and commands.
+    pub fn stack_mut(&mut self) -> &mut FlightStack {
+        &mut self.stack
+    }
+    /// The parameter table.
+    pub fn params(&self) -> &ParamTable {
+        &self.params
+    }
+    /// The parameter table, for sets (applied at the next tick).
+    pub fn params_mut(&mut self) -> &mut ParamTable {
+        &mut self.params
+    }
+}

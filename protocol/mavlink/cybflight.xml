@@ -1,0 +1,239 @@
+<?xml version="1.0"?>
+<!--
+  Cybflight's MAVLink 2 dialect: the common set plus the messages of a research autopilot that
+  tracks polynomial references. Message ids live in 51000-51099 (outside 0-255, outside common's
+  ranges and outside every dialect published in the MAVLink repository); command ids in 51100-51199.
+
+  Frames on the wire follow the MAVLink convention everywhere, custom messages included: positions,
+  velocities and polynomial coefficients are local NED (x north, y east, z down), body vectors FRD,
+  yaw clockwise from north. The vehicle's core is ENU/FLU; cyb_protocol::ned converts, in one place.
+
+  docs/protocol.md documents every message and the sequence of each handshake.
+-->
+<mavlink>
+  <include>common.xml</include>
+  <dialect>51</dialect>
+  <enums>
+    <enum name="CYB_TRAJECTORY_RESULT">
+      <description>Result of a trajectory upload, in CYB_TRAJECTORY_ACK.</description>
+      <entry value="0" name="CYB_TRAJECTORY_RESULT_ACCEPTED">
+        <description>Every segment arrived, the CRC matched and the trajectory is feasible; it is now the loaded trajectory.</description>
+      </entry>
+      <entry value="1" name="CYB_TRAJECTORY_RESULT_CRC_MISMATCH">
+        <description>The CRC-32 of the received segments differs from the one announced in CYB_TRAJECTORY_BEGIN. Nothing was replaced.</description>
+      </entry>
+      <entry value="2" name="CYB_TRAJECTORY_RESULT_TOO_MANY_SEGMENTS">
+        <description>segment_count exceeds the vehicle's capacity (see STATUSTEXT for the limit).</description>
+      </entry>
+      <entry value="3" name="CYB_TRAJECTORY_RESULT_INFEASIBLE">
+        <description>The trajectory exceeds the vehicle's thrust, body-rate or tilt limits; failed_segment names the first segment at fault and STATUSTEXT says which limit.</description>
+      </entry>
+      <entry value="4" name="CYB_TRAJECTORY_RESULT_BUSY">
+        <description>The vehicle is flying a trajectory; uploads are refused until it holds, lands or is disarmed.</description>
+      </entry>
+      <entry value="5" name="CYB_TRAJECTORY_RESULT_INVALID">
+        <description>A field is invalid: zero segments, a non-finite coefficient or a non-positive duration (failed_segment names it).</description>
+      </entry>
+      <entry value="6" name="CYB_TRAJECTORY_RESULT_CANCELLED">
+        <description>The upload was cancelled: by the sender (CYB_TRAJECTORY_BEGIN with segment_count 0 and the cancel flag), by a newer upload, or because a segment did not arrive after every retry.</description>
+      </entry>
+    </enum>
+    <enum name="CYB_TRAJECTORY_FLAGS" bitmask="true">
+      <description>Flags of CYB_TRAJECTORY_BEGIN.</description>
+      <entry value="1" name="CYB_TRAJECTORY_FLAGS_CANCEL">
+        <description>Cancel the upload with this trajectory_id instead of starting one.</description>
+      </entry>
+      <entry value="2" name="CYB_TRAJECTORY_FLAGS_START_ON_ACCEPT">
+        <description>Start flying the trajectory as soon as it is accepted (as MAV_CMD_MISSION_START would).</description>
+      </entry>
+    </enum>
+    <enum name="CYB_TRAJECTORY_STATE">
+      <description>State of the vehicle's trajectory slot, in CYB_TRAJECTORY_PROGRESS.</description>
+      <entry value="0" name="CYB_TRAJECTORY_STATE_NONE">
+        <description>No trajectory is loaded.</description>
+      </entry>
+      <entry value="1" name="CYB_TRAJECTORY_STATE_LOADED">
+        <description>A trajectory is loaded and not being flown.</description>
+      </entry>
+      <entry value="2" name="CYB_TRAJECTORY_STATE_ACTIVE">
+        <description>The loaded trajectory is being flown.</description>
+      </entry>
+      <entry value="3" name="CYB_TRAJECTORY_STATE_FINISHED">
+        <description>The loaded trajectory was flown to its end.</description>
+      </entry>
+    </enum>
+    <enum name="CYB_OUTER_CONTROLLER">
+      <description>Outer-loop (position/attitude) controllers the firmware knows; CYB_CONTROLLER_VARIANTS says which are compiled in.</description>
+      <entry value="0" name="CYB_OUTER_CONTROLLER_GEOMETRIC">
+        <description>Geometric SE(3) tracking with flatness feed-forward (the fallback).</description>
+      </entry>
+      <entry value="1" name="CYB_OUTER_CONTROLLER_MPCTC">
+        <description>Model predictive contour-tracking control.</description>
+      </entry>
+      <entry value="2" name="CYB_OUTER_CONTROLLER_NMPC">
+        <description>Rigid-body nonlinear MPC.</description>
+      </entry>
+      <entry value="3" name="CYB_OUTER_CONTROLLER_NN">
+        <description>Learned policy.</description>
+      </entry>
+    </enum>
+    <enum name="CYB_INNER_CONTROLLER">
+      <description>Inner-loop (body-rate) controllers the firmware knows.</description>
+      <entry value="0" name="CYB_INNER_CONTROLLER_PID">
+        <description>PID body-rate control.</description>
+      </entry>
+      <entry value="1" name="CYB_INNER_CONTROLLER_INDI">
+        <description>Incremental nonlinear dynamic inversion.</description>
+      </entry>
+    </enum>
+    <enum name="CYB_ESTIMATOR">
+      <description>State estimators the firmware knows.</description>
+      <entry value="0" name="CYB_ESTIMATOR_TRUTH">
+        <description>The simulator's true state (SITL diagnostic).</description>
+      </entry>
+      <entry value="1" name="CYB_ESTIMATOR_ESKF">
+        <description>Error-state Kalman filter.</description>
+      </entry>
+    </enum>
+    <enum name="CYB_FALLBACK_REASON">
+      <description>Why the outer loop is on its fallback, in CYB_CONTROLLER_STATUS.</description>
+      <entry value="0" name="CYB_FALLBACK_REASON_NONE">
+        <description>The selected controller is flying.</description>
+      </entry>
+      <entry value="1" name="CYB_FALLBACK_REASON_NON_FINITE">
+        <description>The selected controller produced a non-finite command.</description>
+      </entry>
+      <entry value="2" name="CYB_FALLBACK_REASON_DIVERGED">
+        <description>The selected controller's solver diverged or failed repeatedly.</description>
+      </entry>
+      <entry value="3" name="CYB_FALLBACK_REASON_OVERRUN">
+        <description>The selected controller overran its deadline.</description>
+      </entry>
+      <entry value="4" name="CYB_FALLBACK_REASON_OTHER">
+        <description>The selected controller refused its inputs.</description>
+      </entry>
+    </enum>
+    <enum name="CYB_SOURCE_HEALTH" bitmask="true">
+      <description>Estimator input sources that are fresh and passing their gates, in CYB_ESTIMATOR_STATUS.</description>
+      <entry value="1" name="CYB_SOURCE_HEALTH_IMU">
+        <description>IMU samples are arriving.</description>
+      </entry>
+      <entry value="2" name="CYB_SOURCE_HEALTH_POSITION">
+        <description>Position fixes (MoCap or GNSS) are arriving and being applied.</description>
+      </entry>
+      <entry value="4" name="CYB_SOURCE_HEALTH_BARO">
+        <description>Barometer samples are being applied.</description>
+      </entry>
+      <entry value="8" name="CYB_SOURCE_HEALTH_MAG">
+        <description>Magnetometer samples are being applied.</description>
+      </entry>
+      <entry value="16" name="CYB_SOURCE_HEALTH_ROTOR_SPEED">
+        <description>Rotor-speed feedback (eRPM) is arriving.</description>
+      </entry>
+    </enum>
+    <enum name="MAV_CMD">
+      <entry value="51100" name="MAV_CMD_CYB_SELECT_CONTROLLER" hasLocation="false" isDestination="false">
+        <description>Select the outer and/or inner controller among those compiled in (CYB_CONTROLLER_VARIANTS). Allowed in flight; the switch is bumpless. Denied with a STATUSTEXT when a variant is not compiled in.</description>
+        <param index="1" label="Outer" enum="CYB_OUTER_CONTROLLER">Outer controller, or -1 to keep the current one.</param>
+        <param index="2" label="Inner" enum="CYB_INNER_CONTROLLER">Inner controller, or -1 to keep the current one.</param>
+        <param index="3">Empty</param>
+        <param index="4">Empty</param>
+        <param index="5">Empty</param>
+        <param index="6">Empty</param>
+        <param index="7">Empty</param>
+      </entry>
+    </enum>
+  </enums>
+  <messages>
+    <message id="51000" name="CYB_TRAJECTORY_BEGIN">
+      <description>Ground station to vehicle: start (or cancel) the upload of a piecewise-polynomial trajectory. The vehicle answers with CYB_TRAJECTORY_REQUEST_SEGMENT for segment 0, or with CYB_TRAJECTORY_ACK when it refuses at once.</description>
+      <field type="uint8_t" name="target_system">System ID.</field>
+      <field type="uint8_t" name="target_component">Component ID.</field>
+      <field type="uint32_t" name="trajectory_id">Sender-chosen id of this upload; every later message of the upload carries it.</field>
+      <field type="uint16_t" name="segment_count">Number of segments.</field>
+      <field type="uint32_t" name="crc32">CRC-32 (ISO-HDLC, as zlib.crc32) over every segment in order: for each, the little-endian bytes of duration and then the 32 coefficients exactly as sent in CYB_TRAJECTORY_SEGMENT.</field>
+      <field type="uint8_t" name="flags" enum="CYB_TRAJECTORY_FLAGS" display="bitmask">Flags.</field>
+    </message>
+    <message id="51001" name="CYB_TRAJECTORY_REQUEST_SEGMENT">
+      <description>Vehicle to ground station: send segment seq of the upload. Repeated after a timeout until the segment arrives or the retries run out.</description>
+      <field type="uint8_t" name="target_system">System ID.</field>
+      <field type="uint8_t" name="target_component">Component ID.</field>
+      <field type="uint32_t" name="trajectory_id">Upload id from CYB_TRAJECTORY_BEGIN.</field>
+      <field type="uint16_t" name="seq">Index of the segment wanted, from 0.</field>
+    </message>
+    <message id="51002" name="CYB_TRAJECTORY_SEGMENT">
+      <description>Ground station to vehicle: one polynomial segment. Position and yaw are each a polynomial in the segment's local time tau in [0, duration]: p(tau) = sum c[k] tau^k. Positions are local NED [m], yaw [rad] clockwise from north.</description>
+      <field type="uint8_t" name="target_system">System ID.</field>
+      <field type="uint8_t" name="target_component">Component ID.</field>
+      <field type="uint32_t" name="trajectory_id">Upload id from CYB_TRAJECTORY_BEGIN.</field>
+      <field type="uint16_t" name="seq">Index of this segment, from 0.</field>
+      <field type="float" name="duration" units="s">Duration of the segment.</field>
+      <field type="float[8]" name="coeff_x">North coefficients, ascending powers of tau [m/s^k].</field>
+      <field type="float[8]" name="coeff_y">East coefficients, ascending powers of tau [m/s^k].</field>
+      <field type="float[8]" name="coeff_z">Down coefficients, ascending powers of tau [m/s^k].</field>
+      <field type="float[8]" name="coeff_yaw">Yaw coefficients, ascending powers of tau [rad/s^k].</field>
+    </message>
+    <message id="51003" name="CYB_TRAJECTORY_ACK">
+      <description>Vehicle to ground station: the end of an upload. Sent again for a repeated final segment or a repeated CYB_TRAJECTORY_BEGIN of a finished upload, so a lost ACK is recovered by retrying.</description>
+      <field type="uint8_t" name="target_system">System ID.</field>
+      <field type="uint8_t" name="target_component">Component ID.</field>
+      <field type="uint32_t" name="trajectory_id">Upload id from CYB_TRAJECTORY_BEGIN.</field>
+      <field type="uint8_t" name="result" enum="CYB_TRAJECTORY_RESULT">Result.</field>
+      <field type="uint16_t" name="failed_segment">For INFEASIBLE and INVALID: the first segment at fault; otherwise UINT16_MAX.</field>
+      <field type="uint32_t" name="crc32">CRC-32 the vehicle computed over the segments it received (0 when it refused before receiving any).</field>
+    </message>
+    <message id="51010" name="CYB_CONTROLLER_STATUS">
+      <description>The flight controllers' state, streamed while armed.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Timestamp (time since system boot).</field>
+      <field type="uint8_t" name="outer" enum="CYB_OUTER_CONTROLLER">Selected outer controller.</field>
+      <field type="uint8_t" name="inner" enum="CYB_INNER_CONTROLLER">Selected inner controller.</field>
+      <field type="uint8_t" name="fallback" enum="CYB_FALLBACK_REASON">Why the fallback flies, NONE when the selected controller does.</field>
+      <field type="uint32_t" name="fallback_count">Outer-loop ticks flown on the fallback since boot.</field>
+      <field type="uint32_t" name="solve_time_us" units="us">Duration of the last outer-loop update (0 when not measured).</field>
+      <field type="uint8_t" name="iterations">Solver iterations of the last update (0 for controllers without a solver).</field>
+      <field type="float" name="kkt">KKT residual of the last solve (NaN for controllers without a solver).</field>
+      <field type="float" name="cost">Cost of the last solve (NaN for controllers without a solver).</field>
+      <field type="float" name="trajectory_time" units="s">Reference time along the active plan.</field>
+      <field type="float" name="progress">Fraction of the active plan flown, 0..1.</field>
+      <field type="float" name="tracking_error" units="m">Distance from the estimated position to the reference.</field>
+      <field type="float" name="thrust" units="N">Commanded collective thrust.</field>
+      <field type="float[3]" name="rates" units="rad/s">Commanded body rates, FRD.</field>
+      <field type="uint32_t" name="saturated_allocations">Allocations that could not meet the wrench since boot.</field>
+    </message>
+    <message id="51011" name="CYB_ESTIMATOR_STATUS">
+      <description>The estimator's internals, streamed always.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Timestamp (time since system boot).</field>
+      <field type="uint8_t" name="estimator" enum="CYB_ESTIMATOR">Estimator in use.</field>
+      <field type="uint8_t" name="healthy">1 when the estimate is initialised and healthy.</field>
+      <field type="uint16_t" name="source_health" enum="CYB_SOURCE_HEALTH" display="bitmask">Inputs that are fresh and passing their gates.</field>
+      <field type="float[3]" name="gyro_bias" units="rad/s">Gyroscope bias, FRD.</field>
+      <field type="float[3]" name="accel_bias" units="m/s/s">Accelerometer bias, FRD.</field>
+      <field type="float[15]" name="std_dev">1-sigma of the 15 error states: position NED [m], velocity NED [m/s], attitude FRD [rad], accelerometer bias FRD [m/s/s], gyroscope bias FRD [rad/s]. NaN when the estimator has no covariance.</field>
+      <field type="float[4]" name="test_ratio">Last innovation test ratio (normalised innovation squared over its gate threshold) of the MoCap pose, GNSS, barometer and magnetometer updates, in that order; above 1 means rejected. NaN when none yet.</field>
+      <field type="uint32_t" name="position_applied">Position fixes applied since boot.</field>
+      <field type="uint32_t" name="position_rejected">Position fixes rejected by the gate since boot.</field>
+      <field type="uint32_t" name="baro_rejected">Barometer samples rejected since boot.</field>
+      <field type="uint32_t" name="mag_rejected">Magnetometer samples rejected since boot.</field>
+    </message>
+    <message id="51012" name="CYB_TRAJECTORY_PROGRESS">
+      <description>The loaded trajectory and how far it has been flown.</description>
+      <field type="uint32_t" name="time_boot_ms" units="ms">Timestamp (time since system boot).</field>
+      <field type="uint32_t" name="trajectory_id">Upload id of the loaded trajectory (0 when none or built onboard).</field>
+      <field type="uint8_t" name="state" enum="CYB_TRAJECTORY_STATE">State.</field>
+      <field type="uint16_t" name="segment_count">Segments of the loaded trajectory.</field>
+      <field type="uint16_t" name="segment">Segment being flown.</field>
+      <field type="float" name="time" units="s">Time along the trajectory.</field>
+      <field type="float" name="duration" units="s">Duration of the trajectory.</field>
+      <field type="uint32_t" name="crc32">CRC-32 of the loaded trajectory, as in CYB_TRAJECTORY_BEGIN.</field>
+    </message>
+    <message id="51013" name="CYB_CONTROLLER_VARIANTS">
+      <description>The controllers and estimators compiled into this firmware, and the selected ones. Sent on MAV_CMD_REQUEST_MESSAGE and after every change.</description>
+      <field type="uint8_t" name="outer_compiled" display="bitmask">Bit i set: CYB_OUTER_CONTROLLER value i is compiled in.</field>
+      <field type="uint8_t" name="inner_compiled" display="bitmask">Bit i set: CYB_INNER_CONTROLLER value i is compiled in.</field>
+      <field type="uint8_t" name="estimator_compiled" display="bitmask">Bit i set: CYB_ESTIMATOR value i is compiled in.</field>
+      <field type="uint8_t" name="outer" enum="CYB_OUTER_CONTROLLER">Selected outer controller.</field>
+      <field type="uint8_t" name="inner" enum="CYB_INNER_CONTROLLER">Selected inner controller.</field>
+      <field type="uint8_t" name="estimator" enum="CYB_ESTIMATOR">Estimator in use.</field>
+    </message>
+  </messages>
+</mavlink>
