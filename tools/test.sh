@@ -22,8 +22,9 @@ cargo fmt --all -- --check
 step "clippy (all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 
-step "no_std core for thumbv7em-none-eabihf"
-cargo build --quiet -p cyb-core --target thumbv7em-none-eabihf --release
+step "no_std firmware crates for thumbv7em-none-eabihf"
+cargo build --quiet -p cyb-core -p cyb-protocol -p cyb-params -p cyb-endpoint --no-default-features \
+    --target thumbv7em-none-eabihf --release
 
 step "tests"
 "${runner[@]}"
@@ -38,6 +39,26 @@ cargo run --quiet --release -p cyb-tools --bin cyb-sweep -- --check --estimator 
 step "INDI: rate step and robustness against PID under plant errors (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-rate-step -- --check
 cargo run --quiet --release -p cyb-tools --bin cyb-robust -- --check
+
+step "MAVLink interop: pymavlink against the real cyb-sitl run (UDP, TCP, pseudo-terminal)"
+# A venv of our own under target/, so nothing is installed system-wide; pymavlink's own mavgen
+# generates its bindings of our dialect (an implementation independent of ours).
+venv=target/py-venv
+if [ ! -x "$venv/bin/python" ]; then
+    if ! python3 -m venv "$venv" >/dev/null 2>&1; then
+        as_root=(); [ "$(id -u)" -eq 0 ] || as_root=(sudo)
+        "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq >/dev/null
+        "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
+            apt-get install -y -qq --no-install-recommends python3-venv >/dev/null
+        python3 -m venv "$venv"
+    fi
+fi
+"$venv/bin/pip" install --quiet --disable-pip-version-check -r tools/interop/requirements.txt
+dialects=$("$venv/bin/python" -c 'import os, pymavlink; print(os.path.dirname(pymavlink.__file__))')/dialects/v20
+"$venv/bin/python" -m pymavlink.tools.mavgen --lang=Python3 --wire-protocol=2.0 \
+    --output="$dialects/cybflight.py" protocol/mavlink/cybflight.xml >/dev/null
+cargo build --quiet --release -p cyb-sitl -p cyb-params --features cyb-params/std
+(cd tools/interop && "../../$venv/bin/python" -m pytest -q -s -p no:cacheprovider)
 
 step "SITL real-time factor (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-bench-rtf -- --runs 3

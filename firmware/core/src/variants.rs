@@ -186,7 +186,6 @@ pub struct InnerTuning {
     pub indi: crate::control::inner::IndiConfig,
 }
 
-
 impl InnerVariant {
     /// A default-tuned instance of `kind` for a loop run at `rate_hz` (INDI designs its sync filter
     /// for it), or `None` if it is not compiled in or refuses the vehicle or the rate.

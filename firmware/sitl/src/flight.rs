@@ -3,18 +3,17 @@
 use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample};
 use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
 use crate::report::{EstimationSummary, EstimatorReport, FlightReport, IndiReport, PlantErrorsReport};
+use crate::sensor_feed::{SensorFeed, feed_truth};
 use crate::truth_noise::{TruthNoise, TruthPerturber};
 use cyb_core::estimation::{Eskf, EskfConfig};
-use cyb_core::frames::Vec3;
 use cyb_core::graph::Trajectory;
 use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
-use cyb_core::sensors::GnssAdapter;
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
-use cyb_core::types::{ImuBias, Odometry};
+use cyb_core::types::Odometry;
 use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind};
 use cyb_missions::{Environment, FlightPlan, FlightPlanOptions, Mission};
-use cyb_sim::{PlantErrors, SensorEvent, SensorEvents, SensorsConfig, SimConfig, Simulator};
+use cyb_sim::{PlantErrors, SensorsConfig, SimConfig, Simulator};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -199,16 +198,13 @@ pub fn fly(
         TimeUs::from_secs_f64(options.arm_delay_s + plan.trajectory.duration_s() as f64 + options.overtime_s);
     let mission_window = (plan.mission_start_s, plan.mission_end_s);
 
-    let mut events = SensorEvents::new();
     let mut armed_at: Option<TimeUs> = None;
     let mut estimated = Vec::new();
     let mut truth_positions = Vec::new();
     let mut max_speed_mps: f64 = 0.0;
     let mut arm_refusals = 0u32;
     let mut trace = Vec::new();
-    // The sim's world is the ENU frame at its GNSS origin; anchoring the adapter there keeps them equal.
-    let mut gnss = GnssAdapter::new(Some(sim.config().sensors.gnss.origin));
-    let mut gnss_rejected = 0u32;
+    let mut feed = SensorFeed::new(&sim);
     let mut faults = OdometryFaultInjector::new(options.odometry_faults);
     let mut est_errors = EstimationErrors::default();
     let mut est_errors_mission = EstimationErrors::default();
@@ -219,29 +215,9 @@ pub fn fly(
     let wall = Instant::now();
     loop {
         let now = sim.time();
-        events.clear();
-        sim.poll_sensors(&mut events);
-        for ev in events.iter() {
-            match ev {
-                SensorEvent::Imu(s) => stack.on_imu(s),
-                SensorEvent::Baro(s) => stack.on_baro(s),
-                SensorEvent::Mag(s) => stack.on_mag(s),
-                SensorEvent::RotorFeedback(s) => stack.on_rotor_feedback(s),
-                SensorEvent::Odometry(s) => inject(&mut faults, &mut stack, s),
-                SensorEvent::Gnss(fix) => match gnss.convert(fix) {
-                    Ok(odom) => inject(&mut faults, &mut stack, &odom),
-                    Err(_) => gnss_rejected = gnss_rejected.saturating_add(1),
-                },
-            }
-        }
+        feed.feed(&mut sim, &mut stack, |stack, fix| inject(&mut faults, stack, fix));
         if uses_truth {
-            stack.on_ground_truth(&perturber.perturb(&sim.truth()));
-            let imu = sim.sensors().imu().model();
-            // The simulator's biases are always finite, so this is always applied.
-            let _ = stack.on_ground_truth_imu_bias(&ImuBias {
-                gyro_radps: Vec3::from_raw(imu.gyro_bias_radps().map(|c| c as f32)),
-                accel_mps2: Vec3::from_raw(imu.accel_bias_mps2().map(|c| c as f32)),
-            });
+            feed_truth(&sim, &mut stack, &perturber.perturb(&sim.truth()));
         }
         // The plan starts on the ground where the vehicle stands, so it flies straight from idle.
         if armed_at.is_none() && now >= arm_at {
@@ -379,7 +355,7 @@ pub fn fly(
         sim_time_s: sim_s,
         wall_time_s: wall_s,
         arm_refusals,
-        gnss_rejected,
+        gnss_rejected: feed.gnss_rejected,
         outer_fallbacks: stack.counters().outer_fallbacks,
         inner_fallbacks: stack.counters().inner_fallbacks,
         saturated_allocations: stack.counters().saturated_allocations,

@@ -11,7 +11,9 @@ pub mod model_errors;
 pub mod odometry_faults;
 pub mod rate_step;
 pub mod report;
+pub mod run;
 pub mod selection;
+pub mod sensor_feed;
 pub mod truth_noise;
 
 pub use flight::{FlightError, FlightOptions, FlightOutcome, PositionSource, TraceSample, fly, fly_file};

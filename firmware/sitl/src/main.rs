@@ -22,8 +22,44 @@ struct Cli {
 enum Command {
     /// Take off, hover, fly a mission, land, and print tracking metrics.
     Fly(Box<FlyArgs>),
+    /// Run the simulated vehicle in real time on MAVLink links, waiting on the ground, disarmed,
+    /// for a ground station to command it (arm, takeoff, trajectory upload and start, hold, land).
+    Run(Box<RunArgs>),
     /// List the flight-graph implementations compiled into this build.
     Variants,
+}
+
+#[derive(clap::Args)]
+#[command(after_help = "Examples:\n  \
+    cyb-sitl run                                   # udpout:127.0.0.1:14550, as PX4's SITL\n  \
+    cyb-sitl run --link tcpin:0.0.0.0:5760         # a TCP server, as ArduPilot's SITL\n  \
+    cyb-sitl run --serial-pty                      # prints serial: /dev/pts/N, open it at any baud\n\n\
+The vehicle speaks MAVLink 2 (common + the Cybflight dialect, protocol/mavlink/cybflight.xml) as\n\
+system --system-id, component 1. Every message goes to every link. See docs/protocol.md.")]
+struct RunArgs {
+    /// A link, repeatable: udpout:HOST:PORT (send to a ground station), udpin:HOST:PORT (listen),
+    /// tcpin:HOST:PORT (accept clients) or tcpout:HOST:PORT. Default: udpout:127.0.0.1:14550.
+    #[arg(long = "link", value_name = "SPEC")]
+    links: Vec<String>,
+    /// Also create a pseudo-terminal pair and print its device path (`serial: /dev/pts/N`); a ground
+    /// station opens it as it would a USB flight controller.
+    #[arg(long)]
+    serial_pty: bool,
+    /// Master seed of every noise source.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Position source of the estimator.
+    #[arg(long, value_parser = ["mocap", "gnss"], default_value = "mocap")]
+    position_source: String,
+    /// Estimator (default: the parameter CTL_ESTIMATOR's default, eskf).
+    #[arg(long)]
+    estimator: Option<String>,
+    /// MAVLink system id of the vehicle (1–250).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=250))]
+    system_id: u8,
+    /// Exit after this many seconds of simulated time (default: run until killed).
+    #[arg(long)]
+    duration_s: Option<f64>,
 }
 
 #[derive(clap::Args)]
@@ -122,6 +158,13 @@ fn main() -> ExitCode {
             println!("estimator: {}", list(EstimatorKind::compiled().map(EstimatorKind::name).collect()));
             ExitCode::SUCCESS
         }
+        Command::Run(args) => match run_run(*args) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("cyb-sitl run: {e}");
+                ExitCode::from(2)
+            }
+        },
         Command::Fly(args) => match run_fly(*args) {
             Ok(()) => ExitCode::SUCCESS,
             Err(msg) => {
@@ -130,6 +173,29 @@ fn main() -> ExitCode {
             }
         },
     }
+}
+
+fn run_run(args: RunArgs) -> Result<(), String> {
+    let mut options = cyb_sitl::run::RunOptions::default();
+    if !args.links.is_empty() {
+        options.links =
+            args.links.iter().map(|s| cyb_sitl::run::link::LinkSpec::parse(s)).collect::<Result<_, _>>()?;
+    }
+    options.serial_pty = args.serial_pty;
+    options.seed = args.seed;
+    options.system_id = args.system_id;
+    options.position_source =
+        if args.position_source == "gnss" { PositionSource::Gnss } else { PositionSource::MoCap };
+    if let Some(name) = args.estimator.as_deref() {
+        options.estimator = Some(selection::estimator(name).map_err(|e| e.to_string())?);
+    }
+    if let Some(d) = args.duration_s {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(format!("--duration-s {d}: must be a positive number of seconds"));
+        }
+        options.duration_s = Some(d);
+    }
+    cyb_sitl::run::run(&options)
 }
 
 fn run_fly(args: FlyArgs) -> Result<(), String> {

@@ -1,0 +1,169 @@
+//! `cyb-sitl run`: the simulated vehicle in real time, on MAVLink links.
+//!
+//! The vehicle boots on the ground, disarmed, and waits for commands: arm, takeoff, a trajectory
+//! upload and start, hold, land. Every physics step (1 kHz) the loop delivers the sensor samples
+//! due, ticks the [`Vehicle`] (which applies any new parameter version first), steps the simulator,
+//! and polls the [`Endpoint`]; received bytes are read every step too. The loop sleeps to keep sim
+//! time on the wall clock and never bursts to catch up by more than [`MAX_CATCH_UP_STEPS`].
+
+pub mod link;
+mod sim_state;
+
+use crate::PositionSource;
+use crate::sensor_feed::{SensorFeed, feed_truth};
+use cyb_core::variants::EstimatorKind;
+use cyb_core::vehicle::VehicleParams;
+use cyb_endpoint::{Endpoint, EndpointConfig, Vehicle};
+use cyb_params::{ParamId, ParamTable};
+use cyb_protocol::framing::Encoder;
+use cyb_sim::{SensorsConfig, SimConfig, Simulator};
+use link::{Link, LinkSpec};
+use std::io::Write;
+use std::time::{Duration, Instant};
+
+/// Interval of the SITL's own SIM_STATE stream [µs] (50 Hz).
+pub const SIM_STATE_INTERVAL_US: u64 = 20_000;
+
+/// Most physics steps run in one go when the host fell behind; past it sim time slips.
+pub const MAX_CATCH_UP_STEPS: u32 = 50;
+
+/// What `cyb-sitl run` was asked for.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Links to open.
+    pub links: Vec<LinkSpec>,
+    /// Also create a pseudo-terminal serial port.
+    pub serial_pty: bool,
+    /// Noise seed.
+    pub seed: u64,
+    /// Position source of the estimator.
+    pub position_source: PositionSource,
+    /// Estimator (reboot-time choice, like the parameter `CTL_ESTIMATOR`).
+    pub estimator: Option<EstimatorKind>,
+    /// Our MAVLink system id.
+    pub system_id: u8,
+    /// Stop after this many seconds of sim time (for tests); run for ever when `None`.
+    pub duration_s: Option<f64>,
+    /// Sim seconds per wall second (1 = real time).
+    pub speed: f64,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            links: vec![LinkSpec::UdpOut("127.0.0.1:14550".into())],
+            serial_pty: false,
+            seed: 1,
+            position_source: PositionSource::MoCap,
+            estimator: None,
+            system_id: 1,
+            duration_s: None,
+            speed: 1.0,
+        }
+    }
+}
+
+/// Runs the vehicle until `duration_s` (or for ever). Prints one line per link on stdout.
+pub fn run(options: &RunOptions) -> Result<(), String> {
+    let mut sim_config = SimConfig { seed: options.seed, ..SimConfig::default() };
+    if options.position_source == PositionSource::Gnss {
+        let d = SensorsConfig::outdoor();
+        sim_config.sensors.mocap = d.mocap;
+        sim_config.sensors.gnss.timing = d.gnss.timing;
+    }
+    let mut sim = Simulator::new(sim_config).map_err(|e| e.to_string())?;
+    let vehicle_params: VehicleParams = sim.config().vehicle;
+    let mut table = ParamTable::new(&vehicle_params);
+    if let Some(kind) = options.estimator {
+        let index = EstimatorKind::ALL.iter().position(|k| *k == kind).unwrap_or(0);
+        table.set(ParamId::CtlEstimator, index as f32).map_err(|e| e.to_string())?;
+    }
+    let mut vehicle = Vehicle::new(vehicle_params, table).map_err(|e| e.to_string())?;
+    let uses_truth = vehicle.stack().selection().estimator == EstimatorKind::Truth;
+    let config = EndpointConfig { system_id: options.system_id, ..EndpointConfig::default() };
+    let mut endpoint = Endpoint::new(config);
+    let mut encoder = Encoder::new(config.system_id, config.component_id);
+
+    let mut links = Vec::new();
+    let stdout = std::io::stdout();
+    for spec in &options.links {
+        let l = Link::open(spec)?;
+        let _ = writeln!(stdout.lock(), "link: {}", l.name());
+        links.push(l);
+    }
+    if options.serial_pty {
+        let (l, path) = Link::open_pty()?;
+        let _ = writeln!(stdout.lock(), "serial: {path}");
+        links.push(l);
+    }
+    let _ = writeln!(
+        stdout.lock(),
+        "cyb-sitl: vehicle {}/{} on the ground, disarmed ({} parameters)",
+        config.system_id,
+        config.component_id,
+        cyb_params::COUNT
+    );
+    let _ = stdout.lock().flush();
+
+    let mut feed = SensorFeed::new(&sim);
+    let period_us = sim.physics_period_us();
+    let start = Instant::now();
+    let mut inbox = Vec::new();
+    let mut crashed = false;
+    loop {
+        let target_us = (start.elapsed().as_secs_f64() * options.speed * 1e6) as u64;
+        let mut steps = 0;
+        while sim.time().0 + period_us <= target_us.max(sim.time().0 + 1) && steps < MAX_CATCH_UP_STEPS {
+            let now = sim.time();
+            for l in links.iter_mut() {
+                l.receive(|h, m| inbox.push((h, m)));
+            }
+            for (h, m) in inbox.drain(..) {
+                endpoint.handle(now, &h, &m, &mut vehicle, &mut |out| {
+                    let frame = encoder.encode(out);
+                    for l in links.iter_mut() {
+                        l.send(frame.raw_bytes());
+                    }
+                });
+            }
+            feed.feed(&mut sim, vehicle.stack_mut(), |stack, fix| stack.on_odometry(fix));
+            if uses_truth {
+                let truth = sim.truth();
+                feed_truth(&sim, vehicle.stack_mut(), &truth);
+            }
+            let (commands, _applied) = vehicle.tick(now);
+            sim.step(&commands);
+            endpoint.poll(now, &vehicle, &mut |out| {
+                let frame = encoder.encode(out);
+                for l in links.iter_mut() {
+                    l.send(frame.raw_bytes());
+                }
+            });
+            if now.0.is_multiple_of(SIM_STATE_INTERVAL_US) {
+                let frame = encoder.encode(&sim_state::sim_state(&sim));
+                for l in links.iter_mut() {
+                    l.send(frame.raw_bytes());
+                }
+            }
+            if let Some(c) = sim.crash()
+                && !crashed
+            {
+                crashed = true;
+                let _ = writeln!(stdout.lock(), "crash at {:.2} s: {c}", now.as_secs_f64());
+                let _ = stdout.lock().flush();
+                // A crashed vehicle is disarmed and stays where it is; the links keep running.
+                vehicle.stack_mut().kill(now);
+            }
+            steps += 1;
+        }
+        if let Some(d) = options.duration_s
+            && sim.time().as_secs_f64() >= d
+        {
+            return Ok(());
+        }
+        let ahead_us = sim.time().0 as f64 / options.speed - start.elapsed().as_secs_f64() * 1e6;
+        if ahead_us > 200.0 {
+            std::thread::sleep(Duration::from_micros(ahead_us.min(5_000.0) as u64));
+        }
+    }
+}
