@@ -260,3 +260,62 @@ def test_tcp_and_serial_links_serve_the_same_vehicle():
                 conn.close()
     finally:
         sitl.stop()
+
+
+def test_parameters_persist_across_a_restart(tmp_path):
+    from conftest import free_udp_port
+
+    path = tmp_path / "params.bin"
+    for boot, expect in ((1, None), (2, 1.8)):
+        port = free_udp_port()
+        conn = connect(f"udpin:127.0.0.1:{port}")
+        sitl = Sitl("--link", f"udpout:127.0.0.1:{port}", "--param-file", str(path))
+        try:
+            sitl.wait_line("cyb-sitl: vehicle")
+            assert conn.wait_heartbeat(timeout=10) is not None
+            conn.mav.param_request_read_send(1, 1, b"MIS_TAKEOFF_ALT", -1)
+            p = wait(conn, "PARAM_VALUE", 5, lambda p: p.param_id == "MIS_TAKEOFF_ALT")
+            if expect is None:
+                assert p.param_value == 1.0, "a fresh file starts from the defaults"
+                assert param_set(conn, "MIS_TAKEOFF_ALT", 1.8).param_value == f32(1.8)
+                time.sleep(1.5)  # the autosave waits 0.5 s of sim time after the last change
+            else:
+                assert p.param_value == f32(expect), f"boot {boot}: {p.param_value}"
+        finally:
+            sitl.stop()
+            conn.close()
+
+
+def position_spread(conn, seconds):
+    pts = []
+    deadline = time.time() + seconds
+    while time.time() < deadline:
+        m = conn.recv_match(type="LOCAL_POSITION_NED", blocking=True, timeout=0.5)
+        if m is not None:
+            pts.append((m.x, m.y, m.z))
+    centre = [sum(c) / len(pts) for c in zip(*pts)]
+    return max(math.dist(p, centre) for p in pts), centre
+
+
+def test_a_controller_switch_in_flight_is_bumpless_and_a_missing_one_is_refused(vehicle):
+    assert command(vehicle, M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+    assert command(vehicle, M.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 1.2).result == M.MAV_RESULT_ACCEPTED
+    assert wait(vehicle, "HEARTBEAT", 10, lambda h: h.custom_mode == 3) is not None
+    time.sleep(1.0)
+    before, centre = position_spread(vehicle, 1.0)
+    results = []
+    for inner in (0, 1):  # PID, then back to INDI
+        ack = command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, -1, inner)
+        assert ack.result == M.MAV_RESULT_ACCEPTED
+        status = wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.inner == inner)
+        assert status is not None
+        spread, after = position_spread(vehicle, 2.0)
+        results.append((inner, spread, math.dist(after, centre)))
+    print(f"\nhover spread before the switch {before * 100:.1f} cm; after (inner, spread, drift): "
+          + ", ".join(f"({i}, {s * 100:.1f} cm, {d * 100:.1f} cm)" for i, s, d in results))
+    for _, spread, drift in results:
+        assert spread < 0.05 and drift < 0.05
+    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 1, -1).result == M.MAV_RESULT_DENIED
+    assert any("not compiled" in t for t in collect_texts(vehicle, 1.0))
+    vehicle.mav.param_request_read_send(1, 1, b"CTL_INNER", -1)
+    assert wait(vehicle, "PARAM_VALUE", cond=lambda p: p.param_id == "CTL_INNER").param_value == 1.0

@@ -22,6 +22,9 @@ pub mod services;
 pub mod telemetry;
 pub mod vehicle;
 
+#[cfg(test)]
+mod endpoint_tests;
+
 pub use endpoint::{Endpoint, EndpointConfig, EndpointCounters};
 pub use vehicle::{Applied, Vehicle};
 

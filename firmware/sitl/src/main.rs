@@ -60,6 +60,11 @@ struct RunArgs {
     /// Exit after this many seconds of simulated time (default: run until killed).
     #[arg(long)]
     duration_s: Option<f64>,
+    /// Keep the parameter table in this file: loaded at boot, saved half a second after the last
+    /// change (two slots with a CRC, so a kill mid-write loses at most the newest change). Default:
+    /// every boot starts from the defaults.
+    #[arg(long, value_name = "PATH")]
+    param_file: Option<std::path::PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -195,6 +200,7 @@ fn run_run(args: RunArgs) -> Result<(), String> {
         }
         options.duration_s = Some(d);
     }
+    options.param_file = args.param_file;
     cyb_sitl::run::run(&options)
 }
 

@@ -7,6 +7,7 @@
 //! time on the wall clock and never bursts to catch up by more than [`MAX_CATCH_UP_STEPS`].
 
 pub mod link;
+pub mod param_file;
 mod sim_state;
 
 use crate::PositionSource;
@@ -46,6 +47,8 @@ pub struct RunOptions {
     pub duration_s: Option<f64>,
     /// Sim seconds per wall second (1 = real time).
     pub speed: f64,
+    /// Where the parameter table persists (loaded at boot, saved after every change).
+    pub param_file: Option<std::path::PathBuf>,
 }
 
 impl Default for RunOptions {
@@ -59,6 +62,7 @@ impl Default for RunOptions {
             system_id: 1,
             duration_s: None,
             speed: 1.0,
+            param_file: None,
         }
     }
 }
@@ -74,6 +78,16 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
     let mut sim = Simulator::new(sim_config).map_err(|e| e.to_string())?;
     let vehicle_params: VehicleParams = sim.config().vehicle;
     let mut table = ParamTable::new(&vehicle_params);
+    let stdout = std::io::stdout();
+    let mut storage = match &options.param_file {
+        Some(path) => {
+            let mut file = param_file::ParamFile::open(path)?;
+            let report = table.load(&mut file);
+            let _ = writeln!(stdout.lock(), "params: {} ({report})", file.path().display());
+            Some(file)
+        }
+        None => None,
+    };
     if let Some(kind) = options.estimator {
         let index = EstimatorKind::ALL.iter().position(|k| *k == kind).unwrap_or(0);
         table.set(ParamId::CtlEstimator, index as f32).map_err(|e| e.to_string())?;
@@ -85,7 +99,6 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
     let mut encoder = Encoder::new(config.system_id, config.component_id);
 
     let mut links = Vec::new();
-    let stdout = std::io::stdout();
     for spec in &options.links {
         let l = Link::open(spec)?;
         let _ = writeln!(stdout.lock(), "link: {}", l.name());
@@ -110,6 +123,7 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
     let start = Instant::now();
     let mut inbox = Vec::new();
     let mut crashed = false;
+    let mut autosave = param_file::AutoSave::new(vehicle.params().version());
     loop {
         let target_us = (start.elapsed().as_secs_f64() * options.speed * 1e6) as u64;
         let mut steps = 0;
@@ -153,6 +167,21 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
                 let _ = stdout.lock().flush();
                 // A crashed vehicle is disarmed and stays where it is; the links keep running.
                 vehicle.stack_mut().kill(now);
+            }
+            if let Some(file) = storage.as_mut()
+                && autosave.due(now.0, vehicle.params().version())
+            {
+                let version = vehicle.params().version();
+                match vehicle.params().save(file) {
+                    Ok(_) => autosave.saved(version),
+                    Err(e) => {
+                        endpoint.say(
+                            cyb_protocol::dialect::MavSeverity::MAV_SEVERITY_ERROR,
+                            format_args!("param save: {e}"),
+                        );
+                        autosave.saved(version);
+                    }
+                }
             }
             steps += 1;
         }

@@ -1,0 +1,254 @@
+//! The endpoint against messages as a ground station sends them, without a transport.
+
+use crate::{Endpoint, EndpointConfig, Vehicle};
+use cyb_core::frames::Vec3;
+use cyb_core::time::TimeUs;
+use cyb_core::trajectory::PolySegment;
+use cyb_core::types::VehicleState;
+use cyb_core::variants::{EstimatorKind, InnerKind};
+use cyb_core::vehicle::VehicleParams;
+use cyb_params::{COUNT, ParamId, ParamTable};
+use cyb_protocol::dialect::*;
+use cyb_protocol::trajectory_wire::{WireSegment, crc32_of};
+use cyb_protocol::{MavHeader, MavMessage};
+use std::string::String;
+use std::vec::Vec;
+
+const GCS: MavHeader = MavHeader { system_id: 255, component_id: 190, sequence: 0 };
+
+struct Rig {
+    e: Endpoint,
+    v: Vehicle,
+    now: TimeUs,
+    sent: Vec<MavMessage>,
+}
+
+impl Rig {
+    /// A vehicle on the truth estimator, resting on the floor, so it can arm.
+    fn new() -> Self {
+        let vehicle = VehicleParams::reference();
+        let mut table = ParamTable::new(&vehicle);
+        let truth = EstimatorKind::ALL.iter().position(|k| *k == EstimatorKind::Truth).unwrap();
+        table.set(ParamId::CtlEstimator, truth as f32).unwrap();
+        let mut r = Self {
+            e: Endpoint::new(EndpointConfig::default()),
+            v: Vehicle::new(vehicle, table).unwrap(),
+            now: TimeUs(0),
+            sent: Vec::new(),
+        };
+        r.truth();
+        r
+    }
+    fn truth(&mut self) {
+        let s = VehicleState { time: self.now, ..VehicleState::default() };
+        self.v.stack_mut().on_ground_truth(&s);
+    }
+    fn send(&mut self, m: MavMessage) {
+        let sent = &mut self.sent;
+        self.e.handle(self.now, &GCS, &m, &mut self.v, &mut |o| sent.push(o.clone()));
+    }
+    /// Runs `ms` milliseconds of ticks and polls.
+    fn run(&mut self, ms: u64) {
+        for _ in 0..ms {
+            self.now = self.now + cyb_core::time::DurationUs(1000);
+            self.truth();
+            self.v.tick(self.now);
+            let sent = &mut self.sent;
+            self.e.poll(self.now, &self.v, &mut |o| sent.push(o.clone()));
+        }
+    }
+    fn texts(&self) -> Vec<String> {
+        self.sent
+            .iter()
+            .filter_map(|m| match m {
+                MavMessage::STATUSTEXT(t) => Some(String::from(t.text.to_str().unwrap_or(""))),
+                _ => None,
+            })
+            .collect()
+    }
+    fn take(&mut self) -> Vec<MavMessage> {
+        core::mem::take(&mut self.sent)
+    }
+}
+
+fn set(name: &str, value: f32) -> MavMessage {
+    MavMessage::PARAM_SET(PARAM_SET_DATA {
+        param_value: value,
+        target_system: 1,
+        target_component: 1,
+        param_id: name.into(),
+        param_type: MavParamType::MAV_PARAM_TYPE_REAL32,
+    })
+}
+
+fn cmd(command: MavCmd, p: [f32; 7], confirmation: u8) -> MavMessage {
+    MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+        param1: p[0],
+        param2: p[1],
+        param3: p[2],
+        param4: p[3],
+        param5: p[4],
+        param6: p[5],
+        param7: p[6],
+        command,
+        target_system: 1,
+        target_component: 1,
+        confirmation,
+    })
+}
+
+fn values(sent: &[MavMessage]) -> Vec<PARAM_VALUE_DATA> {
+    sent.iter()
+        .filter_map(|m| match m {
+            MavMessage::PARAM_VALUE(p) => Some(p.clone()),
+            _ => None,
+        })
+        .collect()
+}
+
+fn acks(sent: &[MavMessage]) -> Vec<(MavCmd, MavResult)> {
+    sent.iter()
+        .filter_map(|m| match m {
+            MavMessage::COMMAND_ACK(a) => Some((a.command, a.result)),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn an_accepted_set_is_echoed_and_applied_at_the_next_tick() {
+    let mut r = Rig::new();
+    r.send(set("CTL_INNER", 0.0));
+    let v = values(&r.take());
+    assert_eq!(v.len(), 1);
+    assert_eq!((v[0].param_id.to_str().unwrap(), v[0].param_value), ("CTL_INNER", 0.0));
+    assert_eq!(r.v.stack().selection().inner, InnerKind::Indi, "not before the tick");
+    r.run(1);
+    assert_eq!(r.v.stack().selection().inner, InnerKind::Pid);
+}
+
+#[test]
+fn a_refused_set_echoes_the_current_value_and_says_the_range() {
+    let mut r = Rig::new();
+    let before = r.v.params().get(ParamId::IndiRateKx);
+    r.send(set("INDI_RATE_K_X", 900.0));
+    let v = values(&r.take());
+    assert_eq!(v.len(), 1);
+    assert_eq!(v[0].param_value, before);
+    r.run(2);
+    let texts = r.texts();
+    assert!(texts.iter().any(|t| t.starts_with("INDI_RATE_K_X = 900: allowed")), "{texts:?}");
+    r.send(set("NO_SUCH_PARAM", 1.0));
+    assert!(values(&r.take()).is_empty());
+    r.run(2);
+    assert!(r.texts().iter().any(|t| t.contains("NO_SUCH_PARAM")));
+}
+
+#[test]
+fn the_list_sends_every_parameter_once_in_order() {
+    let mut r = Rig::new();
+    r.send(MavMessage::PARAM_REQUEST_LIST(PARAM_REQUEST_LIST_DATA { target_system: 1, target_component: 1 }));
+    r.run(COUNT as u64 + 10);
+    let v = values(&r.take());
+    assert_eq!(v.len(), COUNT);
+    assert!(
+        v.iter().enumerate().all(|(i, p)| p.param_index as usize == i && p.param_count as usize == COUNT)
+    );
+}
+
+#[test]
+fn a_repeated_command_is_answered_without_running_twice() {
+    let mut r = Rig::new();
+    r.run(10);
+    r.send(cmd(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0));
+    r.send(cmd(MavCmd::MAV_CMD_NAV_TAKEOFF, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.5], 0));
+    r.run(500);
+    let since = r.v.stack().mode_since();
+    // The ground station missed the ACK and sends the takeoff again.
+    r.send(cmd(MavCmd::MAV_CMD_NAV_TAKEOFF, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.5], 1));
+    let a = acks(&r.take());
+    assert_eq!(a.last(), Some(&(MavCmd::MAV_CMD_NAV_TAKEOFF, MavResult::MAV_RESULT_ACCEPTED)));
+    assert_eq!(r.e.counters().repeated_commands, 1);
+    assert_eq!(r.v.stack().mode_since(), since, "the takeoff was not restarted");
+}
+
+#[test]
+fn arming_before_the_estimate_is_denied_with_the_reason() {
+    let vehicle = VehicleParams::reference();
+    let mut e = Endpoint::new(EndpointConfig::default());
+    let mut v = Vehicle::new(vehicle, ParamTable::new(&vehicle)).unwrap();
+    let mut sent = Vec::new();
+    e.handle(
+        TimeUs(0),
+        &GCS,
+        &cmd(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0),
+        &mut v,
+        &mut |o| sent.push(o.clone()),
+    );
+    assert_eq!(acks(&sent), [(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, MavResult::MAV_RESULT_DENIED)]);
+    e.poll(TimeUs(1000), &v, &mut |o| sent.push(o.clone()));
+    let text = sent.iter().find_map(|m| match m {
+        MavMessage::STATUSTEXT(t) => Some(String::from(t.text.to_str().unwrap())),
+        _ => None,
+    });
+    assert_eq!(text.as_deref(), Some("arm denied: estimator not ready"));
+}
+
+#[test]
+fn messages_for_another_vehicle_are_ignored() {
+    let mut r = Rig::new();
+    let mut m = set("CTL_INNER", 0.0);
+    if let MavMessage::PARAM_SET(p) = &mut m {
+        p.target_system = 7;
+    }
+    r.send(m);
+    assert!(r.take().is_empty());
+    assert_eq!(r.e.counters().not_for_us, 1);
+}
+
+#[test]
+fn autopilot_version_states_mavlink2_c_cast_and_command_int() {
+    let mut r = Rig::new();
+    r.send(cmd(MavCmd::MAV_CMD_REQUEST_MESSAGE, [148.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0));
+    let sent = r.take();
+    let caps = sent
+        .iter()
+        .find_map(|m| match m {
+            MavMessage::AUTOPILOT_VERSION(a) => Some(a.capabilities),
+            _ => None,
+        })
+        .expect("AUTOPILOT_VERSION");
+    assert!(caps.contains(MavProtocolCapability::MAV_PROTOCOL_CAPABILITY_MAVLINK2));
+    assert!(caps.contains(MavProtocolCapability::MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST));
+    assert!(caps.contains(MavProtocolCapability::MAV_PROTOCOL_CAPABILITY_COMMAND_INT));
+    assert_eq!(acks(&sent), [(MavCmd::MAV_CMD_REQUEST_MESSAGE, MavResult::MAV_RESULT_ACCEPTED)]);
+}
+
+#[test]
+fn an_upload_through_the_endpoint_replaces_the_loaded_trajectory_in_one_step() {
+    let mut r = Rig::new();
+    let segs: Vec<WireSegment> = (0..3)
+        .map(|i| WireSegment::from_segment(&PolySegment::hold(Vec3::new(0.0, 0.0, 0.0), 0.0, 1.0 + i as f32)))
+        .collect();
+    r.send(MavMessage::CYB_TRAJECTORY_BEGIN(CYB_TRAJECTORY_BEGIN_DATA {
+        target_system: 1,
+        target_component: 1,
+        trajectory_id: 9,
+        segment_count: 3,
+        crc32: crc32_of(segs.iter().copied()),
+        flags: CybTrajectoryFlags::empty(),
+    }));
+    for i in 0..3u16 {
+        assert!(r.v.stack().trajectory().is_none(), "nothing loaded before the last segment");
+        let requested =
+            r.take().iter().any(|m| matches!(m, MavMessage::CYB_TRAJECTORY_REQUEST_SEGMENT(q) if q.seq == i));
+        assert!(requested, "segment {i} requested");
+        r.send(MavMessage::CYB_TRAJECTORY_SEGMENT(segs[i as usize].to_message(1, 1, 9, i)));
+    }
+    let ack = r.take().into_iter().find_map(|m| match m {
+        MavMessage::CYB_TRAJECTORY_ACK(a) => Some(a),
+        _ => None,
+    });
+    assert_eq!(ack.unwrap().result, CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED);
+    assert_eq!(r.v.stack().trajectory().unwrap().len(), 3);
+}
