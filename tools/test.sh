@@ -6,6 +6,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 step() { printf '\n==> %s\n' "$*"; }
+apt_install() {
+    local as_root=(); [ "$(id -u)" -eq 0 ] || as_root=(sudo)
+    "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq >/dev/null
+    "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "$@" >/dev/null
+}
 
 step "toolchain set-up"
 if ! rustup target list --installed 2>/dev/null | grep -qx thumbv7em-none-eabihf; then
@@ -45,11 +50,10 @@ step "MAVLink interop: pymavlink against the real cyb-sitl run (UDP, TCP, pseudo
 # generates its bindings of our dialect (an implementation independent of ours).
 venv=target/py-venv
 if [ ! -x "$venv/bin/python" ]; then
+    command -v python3 >/dev/null 2>&1 || apt_install python3 python3-venv
     if ! python3 -m venv "$venv" >/dev/null 2>&1; then
-        as_root=(); [ "$(id -u)" -eq 0 ] || as_root=(sudo)
-        "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq >/dev/null
-        "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
-            apt-get install -y -qq --no-install-recommends python3-venv >/dev/null
+        rm -rf "$venv"
+        apt_install python3-venv
         python3 -m venv "$venv"
     fi
 fi
@@ -70,12 +74,7 @@ step "inner loop and allocation cost on the host (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-bench-inner -- --batches 5
 
 step "Cortex-M7 instruction counts (QEMU mps2-an500)"
-if ! command -v qemu-system-arm >/dev/null 2>&1; then
-    as_root=(); [ "$(id -u)" -eq 0 ] || as_root=(sudo)
-    "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq >/dev/null
-    "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive \
-        apt-get install -y -qq --no-install-recommends qemu-system-arm >/dev/null
-fi
+command -v qemu-system-arm >/dev/null 2>&1 || apt_install qemu-system-arm
 # Host clippy sees only the firmware's stub `main`; lint the firmware itself for its target.
 cargo clippy --quiet --release -p cyb-m7-bench --target thumbv7em-none-eabihf -- -D warnings
 cargo run --quiet --release -p cyb-tools --bin cyb-m7-count

@@ -30,11 +30,22 @@ def command(conn, cmd, *params, timeout=3.0):
 
 
 def collect_texts(conn, seconds):
-    texts, deadline = [], time.time() + seconds
+    """STATUSTEXTs for `seconds`, long ones reassembled from their chunks (same id, chunk_seq from
+    0, the last one shorter than 50 bytes)."""
+    texts, parts, deadline = [], {}, time.time() + seconds
     while time.time() < deadline:
         m = conn.recv_match(type="STATUSTEXT", blocking=True, timeout=0.05)
-        if m is not None:
-            texts.append(m.text)
+        if m is None:
+            continue
+        raw = m.text.encode("utf-8", "surrogateescape") if isinstance(m.text, str) else bytes(m.text)
+        if m.id == 0:
+            texts.append(raw.decode("utf-8", "replace"))
+            continue
+        parts.setdefault(m.id, {})[m.chunk_seq] = raw
+        if len(raw) < 50:
+            chunks = parts.pop(m.id)
+            assert sorted(chunks) == list(range(len(chunks))), f"chunks of {m.id}: {sorted(chunks)}"
+            texts.append(b"".join(chunks[i] for i in range(len(chunks))).decode("utf-8", "replace"))
     return texts
 
 

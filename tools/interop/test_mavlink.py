@@ -240,6 +240,9 @@ def test_an_upload_is_accepted_and_a_wrong_crc_leaves_the_old_trajectory(vehicle
     violent = [(t, quintic(0.0, 20.0, t), [0.0] * 8, [-1.0] + [0.0] * 7, [0.0] * 8)]
     inf = upload(vehicle, 33, violent)
     assert inf.result == M.CYB_TRAJECTORY_RESULT_INFEASIBLE and inf.failed_segment == 0
+    reason = [t for t in collect_texts(vehicle, 1.0) if "infeasible" in t]
+    print(f"\ninfeasible upload: {reason}")
+    assert reason and "seg 0" in reason[0] and ("rate" in reason[0] or "thrust" in reason[0]), reason
     assert wait(vehicle, "CYB_TRAJECTORY_PROGRESS").trajectory_id == 31
 
 

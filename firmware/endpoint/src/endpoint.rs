@@ -622,12 +622,12 @@ impl Endpoint {
                 out(&m);
             }
         }
-        if let Some((severity, t)) = self.texts.pop() {
+        if let Some(c) = self.texts.next_chunk() {
             out(&MavMessage::STATUSTEXT(STATUSTEXT_DATA {
-                severity,
-                text: t.as_str().into(),
-                id: 0,
-                chunk_seq: 0,
+                severity: c.severity,
+                text: c.text.into(),
+                id: c.id,
+                chunk_seq: c.chunk_seq,
             }));
         }
     }
