@@ -85,8 +85,6 @@ pub struct Endpoint {
     texts: StatusTexts,
     commands: CommandCache,
     loaded: LoadedInfo,
-    /// The loaded trajectory was flown to its end since it was loaded.
-    finished: bool,
     last_mode: FlightMode,
     last_fallbacks: u32,
     fallback_active: bool,
@@ -107,7 +105,6 @@ impl Endpoint {
             texts: StatusTexts::default(),
             commands: CommandCache::default(),
             loaded: LoadedInfo::default(),
-            finished: false,
             last_mode: FlightMode::Disarmed,
             last_fallbacks: 0,
             fallback_active: false,
@@ -227,30 +224,8 @@ impl Endpoint {
     }
 
     fn upload_event(&mut self, e: UploadEvent, v: &mut Vehicle, now: TimeUs, out: Out<'_>) {
-        let (sys, comp) = (self.config.system_id, self.config.component_id);
-        let _ = (sys, comp, now);
         match e {
-            UploadEvent::Request { to, id, seq } => {
-                out(&MavMessage::CYB_TRAJECTORY_REQUEST_SEGMENT(CYB_TRAJECTORY_REQUEST_SEGMENT_DATA {
-                    target_system: to.system,
-                    target_component: to.component,
-                    trajectory_id: id,
-                    seq,
-                }))
-            }
-            UploadEvent::Ack { to, id, result, failed_segment, crc32 } => {
-                if result != CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED {
-                    self.say_upload_refusal(id, result, failed_segment);
-                }
-                out(&MavMessage::CYB_TRAJECTORY_ACK(CYB_TRAJECTORY_ACK_DATA {
-                    target_system: to.system,
-                    target_component: to.component,
-                    trajectory_id: id,
-                    result,
-                    failed_segment,
-                    crc32,
-                }))
-            }
+            UploadEvent::Request { .. } | UploadEvent::Ack { .. } => self.upload_reply(e, out),
             UploadEvent::Complete { id, crc32 } => {
                 let verdict = match v.check_feasible(self.upload.staged()) {
                     Err(inf) => {
@@ -263,7 +238,6 @@ impl Endpoint {
                     Ok(()) => match v.stack_mut().load_trajectory(self.upload.staged()) {
                         Ok(()) => {
                             self.loaded = LoadedInfo { id, crc32 };
-                            self.finished = false;
                             self.counters.uploads_accepted = self.counters.uploads_accepted.saturating_add(1);
                             (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT)
                         }
@@ -558,9 +532,7 @@ impl Endpoint {
             ACTUATOR_OUTPUT_STATUS_DATA::ID => telemetry::actuator_output_status(v, now),
             CYB_CONTROLLER_STATUS_DATA::ID => telemetry::controller_status(v, now, self.fallback_active),
             CYB_ESTIMATOR_STATUS_DATA::ID => telemetry::estimator_status(v, now),
-            CYB_TRAJECTORY_PROGRESS_DATA::ID => {
-                telemetry::trajectory_progress(v, now, self.loaded, self.finished)
-            }
+            CYB_TRAJECTORY_PROGRESS_DATA::ID => telemetry::trajectory_progress(v, now, self.loaded),
             CYB_CONTROLLER_VARIANTS_DATA::ID => telemetry::controller_variants(v),
             AUTOPILOT_VERSION_DATA::ID => telemetry::autopilot_version(),
             // AVAILABLE_MODES is a sequence; see `emit_message`.
@@ -604,11 +576,9 @@ impl Endpoint {
         self.upload.poll(now, &mut |e| {
             let _ = events.push(e);
         });
+        // Retries and give-ups only: neither needs the vehicle.
         for e in events {
-            // Retries and give-ups only: neither needs the vehicle mutably.
-            if let UploadEvent::Request { .. } | UploadEvent::Ack { .. } = e {
-                self.upload_event_readonly(e, out);
-            }
+            self.upload_reply(e, out);
         }
         let mut due = heapless::Vec::<u32, 16>::new();
         self.streams.due(now, |id| {
@@ -632,7 +602,8 @@ impl Endpoint {
         }
     }
 
-    fn upload_event_readonly(&mut self, e: UploadEvent, out: Out<'_>) {
+    /// Sends a segment request or an ACK (a refusal also gets its STATUSTEXT).
+    fn upload_reply(&mut self, e: UploadEvent, out: Out<'_>) {
         match e {
             UploadEvent::Request { to, id, seq } => {
                 out(&MavMessage::CYB_TRAJECTORY_REQUEST_SEGMENT(CYB_TRAJECTORY_REQUEST_SEGMENT_DATA {
@@ -643,7 +614,9 @@ impl Endpoint {
                 }))
             }
             UploadEvent::Ack { to, id, result, failed_segment, crc32 } => {
-                self.say_upload_refusal(id, result, failed_segment);
+                if result != CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED {
+                    self.say_upload_refusal(id, result, failed_segment);
+                }
                 out(&MavMessage::CYB_TRAJECTORY_ACK(CYB_TRAJECTORY_ACK_DATA {
                     target_system: to.system,
                     target_component: to.component,
@@ -661,10 +634,6 @@ impl Endpoint {
     fn observe(&mut self, v: &Vehicle) {
         let mode = v.stack().mode();
         if mode != self.last_mode {
-            if self.last_mode == FlightMode::Trajectory && mode != FlightMode::Trajectory {
-                self.finished = v.stack().plan_progress().0 == cyb_core::scheduler::ActivePlan::Onboard
-                    || mode == FlightMode::Disarmed;
-            }
             self.say(MavSeverity::MAV_SEVERITY_INFO, format_args!("mode: {}", mode.name()));
             let _ = self.pending.push_back(HEARTBEAT_DATA::ID);
             let _ = self.pending.push_back(CURRENT_MODE_DATA::ID);

@@ -373,12 +373,12 @@ pub fn estimator_status(v: &Vehicle, now: TimeUs) -> MavMessage {
 }
 
 /// CYB_TRAJECTORY_PROGRESS.
-pub fn trajectory_progress(v: &Vehicle, now: TimeUs, loaded: LoadedInfo, finished: bool) -> MavMessage {
+pub fn trajectory_progress(v: &Vehicle, now: TimeUs, loaded: LoadedInfo) -> MavMessage {
     let st = v.stack();
     let (active, t, duration) = st.plan_progress();
     let traj = st.trajectory();
     let flying_it = st.mode() == FlightMode::Trajectory && active == ActivePlan::Loaded;
-    let state = match (traj.is_some(), flying_it, finished) {
+    let state = match (traj.is_some(), flying_it, st.trajectory_finished()) {
         (false, _, _) => CybTrajectoryState::CYB_TRAJECTORY_STATE_NONE,
         (true, true, _) => CybTrajectoryState::CYB_TRAJECTORY_STATE_ACTIVE,
         (true, false, true) => CybTrajectoryState::CYB_TRAJECTORY_STATE_FINISHED,

@@ -144,6 +144,8 @@ pub struct FlightStack {
     after_onboard: AfterOnboard,
     /// The active plan's final point (the supervisor's landing reference), computed when it starts.
     plan_end: FlatOutput,
+    /// The loaded trajectory was flown to its end (since it was loaded or last started).
+    loaded_finished: bool,
     supervisor: Supervisor,
     outer_period: DurationUs,
     inner_period: DurationUs,
@@ -197,6 +199,7 @@ impl FlightStack {
             active: ActivePlan::None,
             after_onboard: AfterOnboard::Stay,
             plan_end: FlatOutput::default(),
+            loaded_finished: false,
             supervisor: Supervisor::new(config.supervisor),
             outer_period: DurationUs::from_rate_hz(config.outer_rate_hz),
             inner_period: DurationUs::from_rate_hz(config.inner_rate_hz),
@@ -220,6 +223,7 @@ impl FlightStack {
             return Err(LoadRefused::Flying);
         }
         self.loaded = Some(trajectory.clone());
+        self.loaded_finished = false;
         Ok(())
     }
 
@@ -317,6 +321,9 @@ impl FlightStack {
             ActivePlan::None => FlatOutput::default(),
         };
         self.plan_end = end;
+        if active == ActivePlan::Loaded {
+            self.loaded_finished = false;
+        }
         self.active = active;
         self.after_onboard = after;
         self.sampler.restart(now);
@@ -579,6 +586,9 @@ impl FlightStack {
         bump(&mut self.counters.outer_ticks);
 
         let done = self.reference.trajectory_time_s >= duration_s;
+        if done && self.active == ActivePlan::Loaded {
+            self.loaded_finished = true;
+        }
         let end = &self.plan_end;
         let on_ground = end.position_m.z() <= self.config.supervisor.landed_altitude_m;
         let height = state.position_m.z() - end.position_m.z();
@@ -715,6 +725,11 @@ impl FlightStack {
     pub fn plan_progress(&self) -> (ActivePlan, f32, f32) {
         let duration = self.active_plan().map_or(0.0, |p| p.duration_s());
         (self.active, self.reference.trajectory_time_s.min(duration), duration)
+    }
+    /// True once the loaded trajectory has been flown to its end (until it is replaced or started
+    /// again).
+    pub fn trajectory_finished(&self) -> bool {
+        self.loaded_finished
     }
     /// When the current mode was entered.
     pub fn mode_since(&self) -> TimeUs {
@@ -940,8 +955,10 @@ mod tests {
         s.load_trajectory(&hold(far, 1.0)).unwrap();
         s.start_trajectory(now).unwrap();
         assert_eq!(s.plan_progress().0, ActivePlan::Onboard, "transfer first");
+        assert!(!s.trajectory_finished());
         run(&mut s, 8.0, &mut now, &mut state);
         assert_eq!(s.mode(), FlightMode::Hold, "a trajectory that ends in the air holds");
+        assert!(s.trajectory_finished());
         assert!((state.position_m - far).norm() < 1e-3, "{:?}", state.position_m);
 
         s.land(now).unwrap();
