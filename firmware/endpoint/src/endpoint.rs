@@ -87,7 +87,8 @@ pub struct Endpoint {
     loaded: LoadedInfo,
     last_mode: FlightMode,
     last_fallbacks: u32,
-    fallback_active: bool,
+    last_outer_faults: [u32; 4],
+    fallback: CybFallbackReason,
     pending: heapless::Deque<u32, 8>,
     counters: EndpointCounters,
 }
@@ -107,7 +108,8 @@ impl Endpoint {
             loaded: LoadedInfo::default(),
             last_mode: FlightMode::Disarmed,
             last_fallbacks: 0,
-            fallback_active: false,
+            last_outer_faults: [0; 4],
+            fallback: CybFallbackReason::CYB_FALLBACK_REASON_NONE,
             pending: heapless::Deque::new(),
             counters: EndpointCounters::default(),
         }
@@ -530,7 +532,7 @@ impl Endpoint {
             HIGHRES_IMU_DATA::ID => telemetry::highres_imu(v),
             ESC_STATUS_DATA::ID => telemetry::esc_status(v, now),
             ACTUATOR_OUTPUT_STATUS_DATA::ID => telemetry::actuator_output_status(v, now),
-            CYB_CONTROLLER_STATUS_DATA::ID => telemetry::controller_status(v, now, self.fallback_active),
+            CYB_CONTROLLER_STATUS_DATA::ID => telemetry::controller_status(v, now, self.fallback),
             CYB_ESTIMATOR_STATUS_DATA::ID => telemetry::estimator_status(v, now),
             CYB_TRAJECTORY_PROGRESS_DATA::ID => telemetry::trajectory_progress(v, now, self.loaded),
             CYB_CONTROLLER_VARIANTS_DATA::ID => telemetry::controller_variants(v),
@@ -639,15 +641,34 @@ impl Endpoint {
             let _ = self.pending.push_back(CURRENT_MODE_DATA::ID);
             self.last_mode = mode;
         }
-        let fb = v.stack().counters().outer_fallbacks;
-        let active = fb > self.last_fallbacks;
-        if active && !self.fallback_active {
+        // Which fault kinds struck since the last poll (the counters are per ControlFault).
+        let c = v.stack().counters();
+        let grew = |i: usize| c.outer_faults[i] > self.last_outer_faults[i];
+        let reason = if c.outer_fallbacks == self.last_fallbacks {
+            CybFallbackReason::CYB_FALLBACK_REASON_NONE
+        } else if grew(1) || grew(0) {
+            CybFallbackReason::CYB_FALLBACK_REASON_NON_FINITE
+        } else if grew(2) {
+            CybFallbackReason::CYB_FALLBACK_REASON_DIVERGED
+        } else if grew(3) {
+            CybFallbackReason::CYB_FALLBACK_REASON_OVERRUN
+        } else {
+            CybFallbackReason::CYB_FALLBACK_REASON_OTHER
+        };
+        if reason != CybFallbackReason::CYB_FALLBACK_REASON_NONE
+            && self.fallback == CybFallbackReason::CYB_FALLBACK_REASON_NONE
+        {
+            // The geometric controller is the fallback; when it is the one failing, the stack
+            // levels the vehicle at hover thrust instead.
+            let outer = v.stack().selection().outer;
+            let instead = if outer == OuterKind::Geometric { "levelling" } else { "geometric" };
             self.say(
                 MavSeverity::MAV_SEVERITY_CRITICAL,
-                format_args!("{} failed: flying the geometric fallback", v.stack().selection().outer.name()),
+                format_args!("{} failed: flying the {instead} fallback", outer.name()),
             );
         }
-        self.fallback_active = active;
-        self.last_fallbacks = fb;
+        self.fallback = reason;
+        self.last_fallbacks = c.outer_fallbacks;
+        self.last_outer_faults = c.outer_faults;
     }
 }

@@ -252,3 +252,32 @@ fn an_upload_through_the_endpoint_replaces_the_loaded_trajectory_in_one_step() {
     assert_eq!(ack.unwrap().result, CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED);
     assert_eq!(r.v.stack().trajectory().unwrap().len(), 3);
 }
+
+#[test]
+fn a_controller_fallback_is_said_and_shows_in_the_status() {
+    let mut r = Rig::new();
+    // A coefficient that overflows f32 a few seconds in: the geometric controller's inputs go
+    // non-finite, and the stack flies its levelling fallback.
+    let mut seg = PolySegment::hold(Vec3::zeros(), 0.0, 10.0);
+    seg.coeffs[0][7] = 3.0e38;
+    let t = cyb_core::trajectory::PiecewisePolynomial::from_segments(&[seg]).unwrap();
+    r.run(10);
+    r.v.stack_mut().load_trajectory(&t).unwrap();
+    r.v.stack_mut().arm(r.now).unwrap();
+    r.v.stack_mut().start_trajectory(r.now).unwrap();
+    r.run(3000);
+    assert!(r.v.stack().counters().outer_fallbacks > 0);
+    assert!(
+        r.texts().iter().any(|t| t == "geometric failed: flying the levelling fallback"),
+        "{:?}",
+        r.texts()
+    );
+    r.send(cmd(MavCmd::MAV_CMD_REQUEST_MESSAGE, [51010.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0));
+    let status = r.take().into_iter().rev().find_map(|m| match m {
+        MavMessage::CYB_CONTROLLER_STATUS(s) => Some(s),
+        _ => None,
+    });
+    let s = status.unwrap();
+    assert_eq!(s.fallback, CybFallbackReason::CYB_FALLBACK_REASON_NON_FINITE);
+    assert!(s.fallback_count > 0);
+}

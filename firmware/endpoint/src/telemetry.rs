@@ -276,7 +276,7 @@ fn estimator_wire(k: EstimatorKind) -> CybEstimator {
 }
 
 /// CYB_CONTROLLER_STATUS.
-pub fn controller_status(v: &Vehicle, now: TimeUs, fallback_active: bool) -> MavMessage {
+pub fn controller_status(v: &Vehicle, now: TimeUs, fallback: CybFallbackReason) -> MavMessage {
     let st = v.stack();
     let sel = st.selection();
     let (_, t, duration) = st.plan_progress();
@@ -286,11 +286,7 @@ pub fn controller_status(v: &Vehicle, now: TimeUs, fallback_active: bool) -> Mav
         time_boot_ms: ms(now),
         outer: outer_wire(sel.outer),
         inner: inner_wire(sel.inner),
-        fallback: if fallback_active {
-            CybFallbackReason::CYB_FALLBACK_REASON_NON_FINITE
-        } else {
-            CybFallbackReason::CYB_FALLBACK_REASON_NONE
-        },
+        fallback,
         fallback_count: st.counters().outer_fallbacks,
         solve_time_us: 0,
         iterations: 0,
