@@ -2,6 +2,7 @@
 //! does not hold keep the core's default; a getter whose core type has a validator returns its error.
 
 use crate::choices::{GateChoice, GeoGainSet, LinkLossAction};
+use crate::consistency::Conflict;
 use crate::snapshot::ParamSnapshot;
 use crate::table::ParamId as P;
 use cyb_core::allocation::{WlsConfig, WlsConfigError};
@@ -179,12 +180,13 @@ impl ParamSnapshot {
         config
     }
 
-    /// The stack configuration: loop rates, estimate timeout, supervisor, geometric gains and the
-    /// inner loops' tuning (what `FlightStack::new` and `FlightStack::retune` take); a field the
-    /// table does not hold keeps its default. Fails where [`indi_config`](Self::indi_config) does.
+    /// The stack configuration: loop rates, estimate timeout, supervisor, geometric gains, the
+    /// inner loops' tuning and the allocation (what `FlightStack::new` and `FlightStack::retune`
+    /// take); a field the table does not hold keeps its default. Fails where
+    /// [`indi_config`](Self::indi_config) or [`wls_config`](Self::wls_config) does.
     // Field by field, as in `supervisor_config`.
     #[allow(clippy::field_reassign_with_default)]
-    pub fn stack_config(&self) -> Result<StackConfig, IndiConfigError> {
+    pub fn stack_config(&self) -> Result<StackConfig, Conflict> {
         let mut config = StackConfig::default();
         config.outer_rate_hz = self.get(P::LoopOuterHz);
         config.inner_rate_hz = self.get(P::LoopInnerHz);
@@ -192,7 +194,8 @@ impl ParamSnapshot {
         config.supervisor = self.supervisor_config();
         config.geometric_gains = self.configured_geometric_gains();
         config.inner.pid = self.pid_gains();
-        config.inner.indi = self.indi_config()?;
+        config.inner.indi = self.indi_config().map_err(Conflict::Indi)?;
+        config.allocation = self.wls_config().map_err(Conflict::Allocation)?;
         Ok(config)
     }
 

@@ -11,7 +11,7 @@ use cyb_core::trajectory::PiecewisePolynomial;
 use cyb_core::trajectory::feasibility::{FeasibilityLimits, Infeasible, check};
 use cyb_core::types::RotorCommands;
 use cyb_core::vehicle::VehicleParams;
-use cyb_params::{ParamId, ParamTable};
+use cyb_params::{Conflict, ParamId, ParamTable};
 
 /// What applying a new parameter version did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,6 +22,14 @@ pub enum Applied {
     Retuned,
     /// The stack refused; the named field or variant kept its previous value.
     Refused(&'static str),
+}
+
+/// The core field a conflict names.
+fn conflict_field(c: &Conflict) -> &'static str {
+    match c {
+        Conflict::Indi(e) => e.field,
+        Conflict::Allocation(e) => e.field,
+    }
 }
 
 /// The flight stack and its parameters (module docs).
@@ -37,8 +45,9 @@ impl Vehicle {
     /// selects.
     pub fn new(vehicle: VehicleParams, params: ParamTable) -> Result<Self, StackError> {
         let snap = params.snapshot();
-        // The table refuses sets that break the INDI configuration, so its snapshot always builds.
-        let config = snap.stack_config().map_err(|e| StackError::Refused(e.field))?;
+        // The table refuses sets that break the INDI or allocation configuration, so its snapshot
+        // always builds.
+        let config = snap.stack_config().map_err(|e| StackError::Refused(conflict_field(&e)))?;
         let stack = FlightStack::new(vehicle, config, snap.selection())?;
         Ok(Self { params_vehicle: vehicle, stack, applied_version: snap.version(), params })
     }
@@ -58,7 +67,7 @@ impl Vehicle {
         self.applied_version = snap.version();
         let config = match snap.stack_config() {
             Ok(c) => c,
-            Err(e) => return Applied::Refused(e.field),
+            Err(e) => return Applied::Refused(conflict_field(&e)),
         };
         if let Err(field) = self.stack.retune(&config) {
             return Applied::Refused(field);

@@ -36,6 +36,8 @@ pub struct StackConfig {
     pub geometric_gains: Option<GeometricGains>,
     /// Tuning of the inner loops.
     pub inner: InnerTuning,
+    /// Weights and iterations of the allocation.
+    pub allocation: WlsConfig,
 }
 
 impl Default for StackConfig {
@@ -47,6 +49,7 @@ impl Default for StackConfig {
             supervisor: SupervisorConfig::default(),
             geometric_gains: None,
             inner: InnerTuning::default(),
+            allocation: WlsConfig::default(),
         }
     }
 }
@@ -181,8 +184,7 @@ impl FlightStack {
             })?;
         let estimator = EstimatorVariant::new(selection.estimator, &vehicle)
             .ok_or(StackError::NotCompiled(selection.estimator.name()))?;
-        let allocation =
-            WlsAllocation::new(&vehicle, WlsConfig::default()).map_err(StackError::Allocation)?;
+        let allocation = WlsAllocation::new(&vehicle, config.allocation).map_err(StackError::Allocation)?;
         // The geometric controller is the safe fallback whenever it is compiled in.
         let fallback = OuterVariant::with_gains(OuterKind::Geometric, &vehicle, gains);
         Ok(Self {
@@ -423,11 +425,15 @@ impl FlightStack {
     }
 
     /// Live tuning, applied between ticks: the geometric gains, the inner loops' tunings, the
-    /// supervisor's thresholds and the estimate timeout. Rates and the selection are not changed
+    /// allocation's weights, the supervisor's thresholds and the estimate timeout. Rates and the selection are not changed
     /// here (see [`FlightStack::select`]). Controllers keep their state. On `Err` (the inner loop
     /// refused its tuning; the field is named) nothing changed.
     pub fn retune(&mut self, config: &StackConfig) -> Result<(), &'static str> {
+        config.allocation.validate().map_err(|e| e.field)?;
         self.inner.retune(&config.inner)?;
+        // Validated above, so this cannot fail.
+        let _ = self.allocation.set_config(config.allocation);
+        self.config.allocation = config.allocation;
         let gains = config.geometric_gains_for(self.inner.kind());
         self.outer.set_geometric_gains(gains);
         if let Some(f) = self.fallback.as_mut() {
