@@ -73,6 +73,9 @@ cargo run --quiet --release -p cyb-tools --bin cyb-bench-eskf -- --batches 5
 step "inner loop and allocation cost on the host (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-bench-inner -- --batches 5
 
+step "MAVLink endpoint flash and RAM on thumbv7em (ELF sections of two linked images)"
+cargo run --quiet --release -p cyb-tools --bin cyb-footprint
+
 step "Cortex-M7 instruction counts (QEMU mps2-an500)"
 command -v qemu-system-arm >/dev/null 2>&1 || apt_install qemu-system-arm
 # Host clippy sees only the firmware's stub `main`; lint the firmware itself for its target.
