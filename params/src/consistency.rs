@@ -1,5 +1,5 @@
 //! Checks across parameters: the configurations the snapshot builds must pass the core's own
-//! validators. Every single value is already within its range, and the ranges lie inside the
+//! validators, and the controller selection must name implementations compiled into this build. Every single value is already within its range, and the ranges lie inside the
 //! validators' ones, so what is left is a combination, e.g. `INDI_SYNC_HZ` ≥ 0.45 × `LOOP_INNER_HZ`.
 
 use crate::snapshot::ParamSnapshot;
@@ -15,6 +15,13 @@ pub enum Conflict {
     Indi(IndiConfigError),
     /// `WlsConfig::validate` refuses the allocation configuration.
     Allocation(WlsConfigError),
+    /// The selection names an implementation this firmware was built without.
+    NotCompiled {
+        /// `CTL_OUTER`, `CTL_INNER` or `CTL_ESTIMATOR`.
+        id: ParamId,
+        /// The implementation's name.
+        name: &'static str,
+    },
 }
 
 impl Conflict {
@@ -23,6 +30,7 @@ impl Conflict {
     pub fn blamed(&self) -> Option<ParamId> {
         use ParamId as P;
         Some(match self {
+            Conflict::NotCompiled { id, .. } => *id,
             Conflict::Indi(e) => match e.field {
                 "rate_gain_per_s.x" => P::IndiRateKx,
                 "rate_gain_per_s.y" => P::IndiRateKy,
@@ -57,6 +65,7 @@ impl fmt::Display for Conflict {
         match self {
             Conflict::Indi(e) => write!(f, "the INDI configuration would be invalid ({e})"),
             Conflict::Allocation(e) => write!(f, "the allocation configuration would be invalid ({e})"),
+            Conflict::NotCompiled { name, .. } => write!(f, "'{name}' is not compiled into this firmware"),
         }
     }
 }
@@ -66,5 +75,15 @@ pub(crate) fn check(values: &[f32; COUNT]) -> Result<(), Conflict> {
     let snap = ParamSnapshot::from_values(*values, 0);
     snap.indi_config().map_err(Conflict::Indi)?;
     snap.wls_config().map_err(Conflict::Allocation)?;
+    let sel = snap.selection();
+    for (id, compiled, name) in [
+        (ParamId::CtlOuter, sel.outer.is_compiled(), sel.outer.name()),
+        (ParamId::CtlInner, sel.inner.is_compiled(), sel.inner.name()),
+        (ParamId::CtlEstimator, sel.estimator.is_compiled(), sel.estimator.name()),
+    ] {
+        if !compiled {
+            return Err(Conflict::NotCompiled { id, name });
+        }
+    }
     Ok(())
 }

@@ -126,6 +126,7 @@ mod tests {
     use super::*;
     use crate::ParamId as P;
     use crate::consistency::Conflict;
+    use cyb_core::variants::{InnerKind, OuterKind};
     extern crate std;
     use std::string::ToString;
 
@@ -163,10 +164,26 @@ mod tests {
             for v in [m.min, m.max] {
                 let mut t = table();
                 let r = t.set(id, v);
+                // A selection bound may name an implementation this build lacks (CTL_OUTER's
+                // last, `nn`): that one refusal is the point of the selection check.
+                if let Err(SetRefused::Conflict { conflict: Conflict::NotCompiled { .. }, .. }) = r {
+                    continue;
+                }
                 assert!(r.is_ok(), "{} = {v}: {r:?}", m.name);
                 assert!(t.snapshot().indi_config().is_ok() && t.snapshot().wls_config().is_ok());
             }
         }
+    }
+
+    #[test]
+    fn a_controller_this_build_lacks_is_refused_and_named() {
+        let mut t = table();
+        let mpctc = OuterKind::ALL.iter().position(|k| *k == OuterKind::Mpctc).unwrap() as f32;
+        let e = t.set(P::CtlOuter, mpctc).unwrap_err();
+        assert_eq!(e.to_string(), "CTL_OUTER = 1: 'mpctc' is not compiled into this firmware");
+        assert_eq!(t.get(P::CtlOuter), 0.0);
+        let pid = InnerKind::ALL.iter().position(|k| *k == InnerKind::Pid).unwrap() as f32;
+        assert!(t.set(P::CtlInner, pid).is_ok());
     }
 
     #[test]

@@ -32,7 +32,7 @@
         <description>The vehicle is flying a trajectory; uploads are refused until it holds, lands or is disarmed.</description>
       </entry>
       <entry value="5" name="CYB_TRAJECTORY_RESULT_INVALID">
-        <description>A field is invalid: zero segments, a non-finite coefficient or a non-positive duration (failed_segment names it).</description>
+        <description>A field is invalid: zero segments, a non-finite coefficient, a duration outside (0, 600] s, or a segment that does not join its predecessor in position, velocity, acceleration or yaw (failed_segment names it).</description>
       </entry>
       <entry value="6" name="CYB_TRAJECTORY_RESULT_CANCELLED">
         <description>The upload was cancelled: by the sender (CYB_TRAJECTORY_BEGIN with segment_count 0 and the cancel flag), by a newer upload, or because a segment did not arrive after every retry.</description>
@@ -180,10 +180,10 @@
       <field type="uint32_t" name="trajectory_id">Upload id from CYB_TRAJECTORY_BEGIN.</field>
       <field type="uint8_t" name="result" enum="CYB_TRAJECTORY_RESULT">Result.</field>
       <field type="uint16_t" name="failed_segment">For INFEASIBLE and INVALID: the first segment at fault; otherwise UINT16_MAX.</field>
-      <field type="uint32_t" name="crc32">CRC-32 the vehicle computed over the segments it received (0 when it refused before receiving any).</field>
+      <field type="uint32_t" name="crc32">CRC-32 the vehicle computed over the segments it received (0 when the upload ended before its last segment).</field>
     </message>
     <message id="51010" name="CYB_CONTROLLER_STATUS">
-      <description>The flight controllers' state, streamed while armed.</description>
+      <description>The flight controllers' state, streamed always.</description>
       <field type="uint32_t" name="time_boot_ms" units="ms">Timestamp (time since system boot).</field>
       <field type="uint8_t" name="outer" enum="CYB_OUTER_CONTROLLER">Selected outer controller.</field>
       <field type="uint8_t" name="inner" enum="CYB_INNER_CONTROLLER">Selected inner controller.</field>

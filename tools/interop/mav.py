@@ -32,10 +32,19 @@ def command(conn, cmd, *params, timeout=3.0):
 def collect_texts(conn, seconds):
     """STATUSTEXTs for `seconds`, long ones reassembled from their chunks (same id, chunk_seq from
     0, the last one shorter than 50 bytes)."""
-    texts, parts, deadline = [], {}, time.time() + seconds
+    return collect(conn, seconds)[0]
+
+
+def collect(conn, seconds, also=()):
+    """STATUSTEXTs (reassembled, as `collect_texts`) and the messages of the types in `also`, in one
+    pass: pymavlink drops what a receive does not ask for, so asking separately loses chunks."""
+    texts, others, parts, deadline = [], [], {}, time.time() + seconds
     while time.time() < deadline:
-        m = conn.recv_match(type="STATUSTEXT", blocking=True, timeout=0.05)
+        m = conn.recv_match(type=["STATUSTEXT", *also], blocking=True, timeout=0.05)
         if m is None:
+            continue
+        if m.get_type() != "STATUSTEXT":
+            others.append(m)
             continue
         raw = m.text.encode("utf-8", "surrogateescape") if isinstance(m.text, str) else bytes(m.text)
         if m.id == 0:
@@ -46,7 +55,7 @@ def collect_texts(conn, seconds):
             chunks = parts.pop(m.id)
             assert sorted(chunks) == list(range(len(chunks))), f"chunks of {m.id}: {sorted(chunks)}"
             texts.append(b"".join(chunks[i] for i in range(len(chunks))).decode("utf-8", "replace"))
-    return texts
+    return texts, others
 
 
 def param_set(conn, name, value):

@@ -7,7 +7,7 @@ import subprocess
 import time
 
 from conftest import ROOT, Sitl, connect, free_tcp_port
-from mav import M, collect_texts, command, f32, hold_segment, param_set, quintic, upload, wait
+from mav import M, collect, collect_texts, command, f32, hold_segment, param_set, quintic, upload, wait
 
 EARTH_RADIUS_M = 6378137.0
 
@@ -101,6 +101,11 @@ def test_an_out_of_range_set_is_refused_echoing_the_value_and_naming_the_range(v
     vehicle.mav.param_set_send(1, 1, b"INDI_RATE_K_X", float("nan"), M.MAV_PARAM_TYPE_REAL32)
     echo = wait(vehicle, "PARAM_VALUE", cond=lambda p: p.param_id == "INDI_RATE_K_X")
     assert echo.param_value == 70.0
+    # In range, but a controller this build lacks: refused the same way, and named.
+    vehicle.mav.param_set_send(1, 1, b"CTL_OUTER", 1.0, M.MAV_PARAM_TYPE_INT32)
+    texts, values = collect(vehicle, 1.0, also=["PARAM_VALUE"])
+    assert [p.param_value for p in values if p.param_id == "CTL_OUTER"] == [0.0]
+    assert "CTL_OUTER = 1: 'mpctc' is not compiled into this firmware" in texts, texts
 
 
 def test_arming_is_acknowledged_and_shows_in_the_heartbeat(vehicle):
@@ -319,6 +324,6 @@ def test_a_controller_switch_in_flight_is_bumpless_and_a_missing_one_is_refused(
     for _, spread, drift in results:
         assert spread < 0.05 and drift < 0.05
     assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 1, -1).result == M.MAV_RESULT_DENIED
-    assert any("not compiled" in t for t in collect_texts(vehicle, 1.0))
+    assert any("compiled in" in t for t in collect_texts(vehicle, 1.0))
     vehicle.mav.param_request_read_send(1, 1, b"CTL_INNER", -1)
     assert wait(vehicle, "PARAM_VALUE", cond=lambda p: p.param_id == "CTL_INNER").param_value == 1.0

@@ -17,6 +17,7 @@ use crate::telemetry::{self, LoadedInfo};
 use crate::vehicle::{Applied, Vehicle};
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
+use cyb_core::trajectory::feasibility::{Checker, first_discontinuity};
 use cyb_core::variants::{InnerKind, OuterKind};
 use cyb_params::{ParamId, SetRefused};
 use cyb_protocol::dialect::*;
@@ -24,6 +25,10 @@ use cyb_protocol::{MavHeader, MavMessage, Message, MessageData};
 
 /// The force-disarm magic number of MAV_CMD_COMPONENT_ARM_DISARM's param2.
 pub const FORCE_DISARM_MAGIC: f32 = 21196.0;
+
+/// Samples of an uploaded trajectory's feasibility check per poll (1 kHz): a 128-segment upload of
+/// a minute is checked in about 30 ms, without holding up any tick.
+pub const CHECK_SAMPLES_PER_POLL: usize = 200;
 
 /// The endpoint's identity and pacing.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -88,7 +93,11 @@ pub struct Endpoint {
     last_mode: FlightMode,
     last_fallbacks: u32,
     last_outer_faults: [u32; 4],
+    last_outer_ticks: u32,
     fallback: CybFallbackReason,
+    /// An upload whose feasibility is being checked, a slice per poll: its id, CRC and progress.
+    checking: Option<(u32, u32, Checker)>,
+    last_selection: Option<(OuterKind, InnerKind)>,
     pending: heapless::Deque<u32, 8>,
     counters: EndpointCounters,
 }
@@ -109,7 +118,10 @@ impl Endpoint {
             last_mode: FlightMode::Disarmed,
             last_fallbacks: 0,
             last_outer_faults: [0; 4],
+            last_outer_ticks: 0,
             fallback: CybFallbackReason::CYB_FALLBACK_REASON_NONE,
+            checking: None,
+            last_selection: None,
             pending: heapless::Deque::new(),
             counters: EndpointCounters::default(),
         }
@@ -166,11 +178,13 @@ impl Endpoint {
             MavMessage::PARAM_SET(m) => self.param_set(name_of(&m.param_id), m.param_value, v, out),
             MavMessage::COMMAND_LONG(m) => {
                 let p = [m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7];
-                self.command_with_ack(now, peer, m.command, &p, v, out);
+                self.command_with_ack(now, peer, m.command, &p, m.confirmation, v, out);
             }
+            // COMMAND_INT has no confirmation field: every one is executed (the commands are
+            // idempotent where it matters: arming, takeoff, hold, land and start accept a repeat).
             MavMessage::COMMAND_INT(m) => {
                 let p = [m.param1, m.param2, m.param3, m.param4, m.x as f32, m.y as f32, m.z];
-                self.command_with_ack(now, peer, m.command, &p, v, out);
+                self.command_with_ack(now, peer, m.command, &p, 0, v, out);
             }
             MavMessage::CYB_TRAJECTORY_BEGIN(m) => {
                 let busy = v.stack().mode() == FlightMode::Trajectory;
@@ -229,33 +243,70 @@ impl Endpoint {
         match e {
             UploadEvent::Request { .. } | UploadEvent::Ack { .. } => self.upload_reply(e, out),
             UploadEvent::Complete { id, crc32 } => {
-                let verdict = match v.check_feasible(self.upload.staged()) {
-                    Err(inf) => {
-                        self.say(
-                            MavSeverity::MAV_SEVERITY_ERROR,
-                            format_args!("traj {id} infeasible: {inf}"),
-                        );
-                        (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_INFEASIBLE, inf.segment as u16)
-                    }
-                    Ok(()) => match v.stack_mut().load_trajectory(self.upload.staged()) {
-                        Ok(()) => {
-                            self.loaded = LoadedInfo { id, crc32 };
-                            self.counters.uploads_accepted = self.counters.uploads_accepted.saturating_add(1);
-                            (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT)
-                        }
-                        Err(_) => (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_BUSY, NO_SEGMENT),
-                    },
-                };
-                let start = self.upload.staged_flags()
-                    & CybTrajectoryFlags::CYB_TRAJECTORY_FLAGS_START_ON_ACCEPT.bits()
-                    != 0;
-                if let Some(ack) = self.upload.finish(verdict.0, verdict.1) {
-                    self.upload_event(ack, v, now, out);
-                }
-                if start && verdict.0 == CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED {
-                    self.run_command(now, MavCmd::MAV_CMD_MISSION_START, &[0.0; 7], v, out);
+                if let Some(seg) = first_discontinuity(self.upload.staged()) {
+                    self.say(
+                        MavSeverity::MAV_SEVERITY_ERROR,
+                        format_args!("traj {id}: seg {seg} does not join seg {} (position, velocity or acceleration jump)", seg - 1),
+                    );
+                    self.finish_upload(
+                        CybTrajectoryResult::CYB_TRAJECTORY_RESULT_INVALID,
+                        seg as u16,
+                        v,
+                        now,
+                        out,
+                    );
+                } else {
+                    // The feasibility check runs a slice per poll (`CHECK_SAMPLES_PER_POLL`).
+                    self.checking = Some((id, crc32, Checker::new()));
                 }
             }
+        }
+    }
+
+    /// Advances the feasibility check of a complete upload; loads it when it passes.
+    fn check_upload(&mut self, now: TimeUs, v: &mut Vehicle, out: Out<'_>) {
+        let Some((id, crc32, mut checker)) = self.checking.take() else { return };
+        let limits = v.feasibility_limits();
+        let verdict =
+            checker.step(self.upload.staged(), v.stack().vehicle(), &limits, CHECK_SAMPLES_PER_POLL);
+        let (result, failed) = match verdict {
+            None => {
+                self.checking = Some((id, crc32, checker));
+                return;
+            }
+            Some(Err(inf)) => {
+                self.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("traj {id} infeasible: {inf}"));
+                (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_INFEASIBLE, inf.segment as u16)
+            }
+            Some(Ok(())) => match v.stack_mut().load_trajectory(self.upload.staged()) {
+                Ok(()) => {
+                    self.loaded = LoadedInfo { id, crc32 };
+                    self.counters.uploads_accepted = self.counters.uploads_accepted.saturating_add(1);
+                    (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT)
+                }
+                // It started flying the old one while this one was checked.
+                Err(_) => (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_BUSY, NO_SEGMENT),
+            },
+        };
+        self.finish_upload(result, failed, v, now, out);
+    }
+
+    /// Sends the verdict on a complete upload, and starts it when asked to.
+    fn finish_upload(
+        &mut self,
+        result: CybTrajectoryResult,
+        failed: u16,
+        v: &mut Vehicle,
+        now: TimeUs,
+        out: Out<'_>,
+    ) {
+        let start =
+            self.upload.staged_flags() & CybTrajectoryFlags::CYB_TRAJECTORY_FLAGS_START_ON_ACCEPT.bits() != 0;
+        if let Some(ack) = self.upload.finish(now, result, failed) {
+            self.upload_reply(ack, out);
+        }
+        if start && result == CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED {
+            self.run_command(now, MavCmd::MAV_CMD_MISSION_START, &[0.0; 7], v, out);
         }
     }
 
@@ -275,17 +326,23 @@ impl Endpoint {
         }
     }
 
+    /// Runs a command and acknowledges it. A retry (`confirmation` > 0) of the sender's last
+    /// command, which was accepted, gets that ACK again without running twice
+    /// ([`CommandCache`]).
+    #[allow(clippy::too_many_arguments)]
     fn command_with_ack(
         &mut self,
         now: TimeUs,
         peer: Peer,
         cmd: MavCmd,
         p: &[f32; 7],
+        confirmation: u8,
         v: &mut Vehicle,
         out: Out<'_>,
     ) {
         let sender = (peer.system, peer.component);
-        let result = match self.commands.repeat_of(now, sender, cmd, p) {
+        let repeat = if confirmation > 0 { self.commands.repeat_of(now, sender, cmd, p) } else { None };
+        let result = match repeat {
             Some(r) => {
                 self.counters.repeated_commands = self.counters.repeated_commands.saturating_add(1);
                 r
@@ -390,6 +447,9 @@ impl Endpoint {
                 Some(m) => self.set_mode(now, m, v),
                 None => denied(self, "mode", &"unknown custom mode"),
             },
+            MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL if p[0] as u32 == HEARTBEAT_DATA::ID && p[1] < -0.5 => {
+                denied(self, "interval", &"the heartbeat cannot be turned off")
+            }
             MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL => match self.streams.set_interval(now, p[0] as u32, p[1]) {
                 Ok(()) => R::MAV_RESULT_ACCEPTED,
                 Err(IntervalRefused::Unsupported) => {
@@ -400,6 +460,7 @@ impl Endpoint {
                     R::MAV_RESULT_UNSUPPORTED
                 }
                 Err(IntervalRefused::TooFast) => denied(self, "interval", &"below 1000 us"),
+                Err(IntervalRefused::TooSlow) => denied(self, "interval", &"above 100 s (use -1 to stop)"),
             },
             MavCmd::MAV_CMD_GET_MESSAGE_INTERVAL => match self.streams.interval_us(p[0] as u32) {
                 Some(us) => {
@@ -423,6 +484,8 @@ impl Endpoint {
                     self.emit_message(m, p[0] as u32, v, out);
                     R::MAV_RESULT_ACCEPTED
                 }
+                // A stream that exists but has nothing to say yet (no state estimate).
+                None if self.streams.interval_us(p[0] as u32).is_some() => R::MAV_RESULT_TEMPORARILY_REJECTED,
                 None => {
                     self.say(
                         MavSeverity::MAV_SEVERITY_WARNING,
@@ -436,7 +499,13 @@ impl Endpoint {
                 R::MAV_RESULT_ACCEPTED
             }
             MavCmd::MAV_CMD_CYB_SELECT_CONTROLLER => self.select_controller(p, v),
-            _ => R::MAV_RESULT_UNSUPPORTED,
+            other => {
+                self.say(
+                    MavSeverity::MAV_SEVERITY_INFO,
+                    format_args!("command {} unsupported", other as u32),
+                );
+                R::MAV_RESULT_UNSUPPORTED
+            }
         }
     }
 
@@ -469,6 +538,9 @@ impl Endpoint {
     fn select_controller(&mut self, p: &[f32; 7], v: &mut Vehicle) -> MavResult {
         let pick =
             |x: f32, all: &[&'static str], compiled: &dyn Fn(usize) -> bool| -> Result<Option<usize>, ()> {
+                if !x.is_finite() {
+                    return Err(());
+                }
                 if x < -0.5 {
                     return Ok(None);
                 }
@@ -483,7 +555,7 @@ impl Endpoint {
         let (Ok(outer), Ok(inner)) = (outer, inner) else {
             self.say(
                 MavSeverity::MAV_SEVERITY_WARNING,
-                format_args!("select {}/{}: not compiled in", p[0], p[1]),
+                format_args!("select {}/{}: not a variant compiled in", p[0], p[1]),
             );
             return MavResult::MAV_RESULT_DENIED;
         };
@@ -569,7 +641,9 @@ impl Endpoint {
 
     /// Work due at `now`: the parameter download, upload retries, streams, STATUSTEXTs, and the
     /// notices of automatic decisions (mode changes, controller fallbacks).
-    pub fn poll(&mut self, now: TimeUs, v: &Vehicle, out: Out<'_>) {
+    pub fn poll(&mut self, now: TimeUs, v: &mut Vehicle, out: Out<'_>) {
+        self.check_upload(now, v, out);
+        let v: &Vehicle = v;
         self.observe(v);
         if let Some(id) = self.param_list.poll(now) {
             out(&MavMessage::PARAM_VALUE(value_of(v.params(), id)));
@@ -582,7 +656,7 @@ impl Endpoint {
         for e in events {
             self.upload_reply(e, out);
         }
-        let mut due = heapless::Vec::<u32, 16>::new();
+        let mut due = heapless::Vec::<u32, { crate::services::streams::MAX_STREAMS + 8 }>::new();
         self.streams.due(now, |id| {
             let _ = due.push(id);
         });
@@ -644,8 +718,14 @@ impl Endpoint {
         // Which fault kinds struck since the last poll (the counters are per ControlFault).
         let c = v.stack().counters();
         let grew = |i: usize| c.outer_faults[i] > self.last_outer_faults[i];
+        // The outer loop runs slower than this poll: a poll between two outer steps keeps the
+        // reason; it clears only when an outer step went by without a fallback.
         let reason = if c.outer_fallbacks == self.last_fallbacks {
-            CybFallbackReason::CYB_FALLBACK_REASON_NONE
+            if c.outer_ticks != self.last_outer_ticks {
+                CybFallbackReason::CYB_FALLBACK_REASON_NONE
+            } else {
+                self.fallback
+            }
         } else if grew(1) || grew(0) {
             CybFallbackReason::CYB_FALLBACK_REASON_NON_FINITE
         } else if grew(2) {
@@ -670,5 +750,12 @@ impl Endpoint {
         self.fallback = reason;
         self.last_fallbacks = c.outer_fallbacks;
         self.last_outer_faults = c.outer_faults;
+        self.last_outer_ticks = c.outer_ticks;
+        let sel = v.stack().selection();
+        let now_sel = Some((sel.outer, sel.inner));
+        if self.last_selection.is_some() && self.last_selection != now_sel {
+            let _ = self.pending.push_back(CYB_CONTROLLER_VARIANTS_DATA::ID);
+        }
+        self.last_selection = now_sel;
     }
 }

@@ -54,7 +54,7 @@ impl Rig {
             self.truth();
             self.v.tick(self.now);
             let sent = &mut self.sent;
-            self.e.poll(self.now, &self.v, &mut |o| sent.push(o.clone()));
+            self.e.poll(self.now, &mut self.v, &mut |o| sent.push(o.clone()));
         }
     }
     fn texts(&self) -> Vec<String> {
@@ -157,19 +157,38 @@ fn the_list_sends_every_parameter_once_in_order() {
 }
 
 #[test]
-fn a_repeated_command_is_answered_without_running_twice() {
+fn a_retried_command_is_answered_without_running_twice() {
     let mut r = Rig::new();
     r.run(10);
-    r.send(cmd(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0));
-    r.send(cmd(MavCmd::MAV_CMD_NAV_TAKEOFF, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.5], 0));
-    r.run(500);
-    let since = r.v.stack().mode_since();
-    // The ground station missed the ACK and sends the takeoff again.
-    r.send(cmd(MavCmd::MAV_CMD_NAV_TAKEOFF, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.5], 1));
-    let a = acks(&r.take());
-    assert_eq!(a.last(), Some(&(MavCmd::MAV_CMD_NAV_TAKEOFF, MavResult::MAV_RESULT_ACCEPTED)));
+    let arm = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    r.send(cmd(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, arm, 0));
+    assert!(r.v.stack().mode().is_armed());
+    // The ACK was lost; while the retry is on its way the vehicle disarms by itself (kill from
+    // another station). The retry must not arm it again behind the operator's back.
+    r.v.stack_mut().kill(r.now);
+    r.send(cmd(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, arm, 1));
+    assert_eq!(
+        acks(&r.take()).last(),
+        Some(&(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, MavResult::MAV_RESULT_ACCEPTED))
+    );
     assert_eq!(r.e.counters().repeated_commands, 1);
-    assert_eq!(r.v.stack().mode_since(), since, "the takeoff was not restarted");
+    assert!(!r.v.stack().mode().is_armed(), "answered from the cache, not run again");
+}
+
+#[test]
+fn fresh_commands_always_run_arm_disarm_arm() {
+    let mut r = Rig::new();
+    r.run(10);
+    for (p1, armed) in [(1.0, true), (0.0, false), (1.0, true)] {
+        r.send(cmd(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, [p1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0));
+        assert_eq!(r.v.stack().mode().is_armed(), armed);
+    }
+    assert_eq!(r.e.counters().repeated_commands, 0);
+    // A query answers every time.
+    for _ in 0..2 {
+        r.send(cmd(MavCmd::MAV_CMD_REQUEST_MESSAGE, [148.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 1));
+        assert!(r.take().iter().any(|m| matches!(m, MavMessage::AUTOPILOT_VERSION(_))));
+    }
 }
 
 #[test]
@@ -186,7 +205,7 @@ fn arming_before_the_estimate_is_denied_with_the_reason() {
         &mut |o| sent.push(o.clone()),
     );
     assert_eq!(acks(&sent), [(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, MavResult::MAV_RESULT_DENIED)]);
-    e.poll(TimeUs(1000), &v, &mut |o| sent.push(o.clone()));
+    e.poll(TimeUs(1000), &mut v, &mut |o| sent.push(o.clone()));
     let text = sent.iter().find_map(|m| match m {
         MavMessage::STATUSTEXT(t) => Some(String::from(t.text.to_str().unwrap())),
         _ => None,
@@ -245,6 +264,8 @@ fn an_upload_through_the_endpoint_replaces_the_loaded_trajectory_in_one_step() {
         assert!(requested, "segment {i} requested");
         r.send(MavMessage::CYB_TRAJECTORY_SEGMENT(segs[i as usize].to_message(1, 1, 9, i)));
     }
+    assert!(r.v.stack().trajectory().is_none(), "checked for feasibility over the next polls first");
+    r.run(5);
     let ack = r.take().into_iter().find_map(|m| match m {
         MavMessage::CYB_TRAJECTORY_ACK(a) => Some(a),
         _ => None,

@@ -29,6 +29,7 @@ fn conflict_field(c: &Conflict) -> &'static str {
     match c {
         Conflict::Indi(e) => e.field,
         Conflict::Allocation(e) => e.field,
+        Conflict::NotCompiled { name, .. } => name,
     }
 }
 
@@ -58,7 +59,9 @@ impl Vehicle {
         (self.stack.tick(now), applied)
     }
 
-    /// Applies the table now if its version is new (module docs).
+    /// Applies the table now if its version is new (module docs). The selection is switched first,
+    /// then the tuning; a refusal of either leaves the stack as it was (the table refuses values the
+    /// core's validators or this build would refuse, so that is a defect, reported, not a path).
     pub fn apply_params(&mut self) -> Applied {
         let snap = self.params.snapshot();
         if snap.version() == self.applied_version {
@@ -69,18 +72,20 @@ impl Vehicle {
             Ok(c) => c,
             Err(e) => return Applied::Refused(conflict_field(&e)),
         };
-        if let Err(field) = self.stack.retune(&config) {
-            return Applied::Refused(field);
-        }
         let sel = snap.selection();
-        let now = self.stack.selection();
-        if (sel.outer, sel.inner) != (now.outer, now.inner)
+        let before = self.stack.selection();
+        if (sel.outer, sel.inner) != (before.outer, before.inner)
             && let Err(e) = self.stack.select(sel.outer, sel.inner)
         {
             return Applied::Refused(match e {
                 StackError::NotCompiled(n) | StackError::Refused(n) => n,
                 StackError::Allocation(_) => "allocation",
             });
+        }
+        if let Err(field) = self.stack.retune(&config) {
+            // Undo the switch, so the stack stays as one consistent configuration.
+            let _ = self.stack.select(before.outer, before.inner);
+            return Applied::Refused(field);
         }
         Applied::Retuned
     }

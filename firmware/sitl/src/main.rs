@@ -51,7 +51,8 @@ struct RunArgs {
     /// Position source of the estimator.
     #[arg(long, value_parser = ["mocap", "gnss"], default_value = "mocap")]
     position_source: String,
-    /// Estimator (default: the parameter CTL_ESTIMATOR's default, eskf).
+    /// Estimator (default: the parameter CTL_ESTIMATOR, eskf). It sets that parameter, so with
+    /// --param-file the choice is saved with the rest.
     #[arg(long)]
     estimator: Option<String>,
     /// MAVLink system id of the vehicle (1–250).

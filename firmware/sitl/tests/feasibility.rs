@@ -1,7 +1,7 @@
 //! The vehicle's feasibility check accepts every reference mission it can fly, and refuses the same
 //! missions flown much faster.
 
-use cyb_core::trajectory::feasibility::{FeasibilityLimits, check};
+use cyb_core::trajectory::feasibility::{FeasibilityLimits, check, first_discontinuity};
 use cyb_core::trajectory::{PiecewisePolynomial, PolySegment};
 use cyb_core::vehicle::VehicleParams;
 use std::path::Path;
@@ -31,7 +31,7 @@ fn faster(t: &PiecewisePolynomial, factor: f32) -> PiecewisePolynomial {
 }
 
 #[test]
-fn every_reference_mission_is_feasible_and_twice_as_fast_is_not() {
+fn every_reference_mission_is_feasible_and_continuous_and_twice_as_fast_is_not() {
     let v = VehicleParams::reference();
     let limits = FeasibilityLimits::default();
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../missions/reference");
@@ -42,6 +42,7 @@ fn every_reference_mission_is_feasible_and_twice_as_fast_is_not() {
             continue;
         }
         let t = plan(&path);
+        assert_eq!(first_discontinuity(&t), None, "{}: segments that do not join", path.display());
         if let Err(e) = check(&t, &v, &limits) {
             panic!("{}: {e}", path.display());
         }

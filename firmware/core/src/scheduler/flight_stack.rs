@@ -646,8 +646,7 @@ impl FlightStack {
             last_commands: self.commands,
             // Resting, not passing low: within the landed altitude of the floor and slower than
             // the landed speed.
-            on_ground: state.position_m.z() <= self.config.supervisor.landed_altitude_m
-                && state.velocity_mps.norm() <= self.config.supervisor.landed_speed_mps,
+            on_ground: self.resting_on_ground(state),
         };
         let output = match self.inner.as_dyn_mut().update(&self.thrust_rates, state, &inputs, dt) {
             Ok(o) => o,

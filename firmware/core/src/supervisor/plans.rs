@@ -159,14 +159,34 @@ pub fn transfer(
 ) -> Result<PiecewisePolynomial, TrajectoryError> {
     let mut b = Builder::new();
     let stopped = b.brake_from(from)?;
-    b.push(rest_to_rest(
-        stopped.position_m,
-        stopped.yaw_rad,
-        target.position_m,
-        target.yaw_rad,
-        limits.transfer_speed_mps,
-    ))?;
+    b.push(rest_to(&stopped, target, limits.transfer_speed_mps))?;
     Ok(b.plan)
+}
+
+/// From rest at `from` to `target`'s whole state (position, velocity, acceleration, yaw and its
+/// rate), so a trajectory that starts moving is joined without a step. The duration is that of
+/// the rest-to-rest move at `v_max_mps`, lengthened so that arriving at the target's speed needs
+/// no more than that mean speed.
+fn rest_to(from: &FlatOutput, target: &FlatOutput, v_max_mps: f32) -> PolySegment {
+    let d = (target.position_m - from.position_m).norm();
+    let v = v_max_mps.max(1e-3);
+    let t = MIN_SEGMENT_S.max(PEAK_SPEED_FACTOR * d / v).max(2.0 * target.velocity_mps.norm() / v);
+    let mut coeffs = [[0.0; MAX_COEFFS]; 4];
+    for (axis, c) in coeffs.iter_mut().take(3).enumerate() {
+        let end = AxisState {
+            p: target.position_m.raw()[axis],
+            v: target.velocity_mps.raw()[axis],
+            a: target.acceleration_mps2.raw()[axis],
+        };
+        *c = quintic(AxisState::rest(from.position_m.raw()[axis]), end, t);
+    }
+    let yaw_end = AxisState {
+        p: unwrap_near(target.yaw_rad, from.yaw_rad),
+        v: target.yaw_rate_radps,
+        a: target.yaw_accel_radps2,
+    };
+    coeffs[3] = quintic(AxisState::rest(from.yaw_rad), yaw_end, t);
+    PolySegment { duration_s: t, coeffs }
 }
 
 #[cfg(test)]
@@ -230,6 +250,25 @@ mod tests {
         let end = plan.evaluate(plan.duration_s());
         assert!(end.position_m.z().abs() < 1e-4 && end.velocity_mps.norm() < 1e-4);
         assert_eq!(plan.len(), 3, "brake, descent, rest");
+    }
+
+    #[test]
+    fn transfer_joins_a_moving_start_without_a_step() {
+        let from = FlatOutput::hover(Vec3::new(0.0, 0.0, 1.0), 0.0);
+        let target = FlatOutput {
+            position_m: Vec3::new(2.0, 0.0, 1.0),
+            velocity_mps: Vec3::new(1.5, 0.5, 0.0),
+            acceleration_mps2: Vec3::new(0.0, 2.0, 0.0),
+            yaw_rad: 0.2,
+            yaw_rate_radps: 0.3,
+            ..FlatOutput::default()
+        };
+        let plan = transfer(&from, &target, &LIMITS).unwrap();
+        let end = plan.evaluate(plan.duration_s());
+        assert!((end.position_m - target.position_m).norm() < 1e-4);
+        assert!((end.velocity_mps - target.velocity_mps).norm() < 1e-4);
+        assert!((end.acceleration_mps2 - target.acceleration_mps2).norm() < 1e-3);
+        assert!((end.yaw_rate_radps - 0.3).abs() < 1e-4);
     }
 
     #[test]

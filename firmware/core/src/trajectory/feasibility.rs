@@ -15,7 +15,6 @@
 //! the clamped 6 rad/s). Drag is not modelled here, which `thrust_fraction` leaves room for. Segment ends are sampled too, so a short segment cannot hide between samples.
 
 use crate::control::flatness::flat_to_attitude;
-use crate::graph::Trajectory;
 use crate::trajectory::PiecewisePolynomial;
 use crate::vehicle::{GRAVITY_MPS2, VehicleParams};
 
@@ -107,22 +106,59 @@ impl core::fmt::Display for Infeasible {
     }
 }
 
-/// Checks `trajectory` against `vehicle` and `limits` (module docs).
+/// Checks `trajectory` against `vehicle` and `limits` (module docs), in one go.
 pub fn check(
     trajectory: &PiecewisePolynomial,
     vehicle: &VehicleParams,
     limits: &FeasibilityLimits,
 ) -> Result<(), Infeasible> {
-    let allowed_n = limits.thrust_fraction * vehicle.max_collective_thrust_n();
-    let rate_limit = vehicle.max_body_rate_radps * limits.rate_fraction;
-    for (segment, seg) in trajectory.segments().iter().enumerate() {
-        let start = trajectory.segment_start_s(segment).unwrap_or(0.0);
-        let steps = libm::ceilf(seg.duration_s / limits.sample_dt_s.max(1e-4)).max(1.0) as usize;
-        for k in 0..=steps {
-            let tau = (k as f32 * limits.sample_dt_s).min(seg.duration_s);
+    let mut checker = Checker::new();
+    loop {
+        if let Some(verdict) = checker.step(trajectory, vehicle, limits, usize::MAX) {
+            return verdict;
+        }
+    }
+}
+
+/// The same check a slice at a time, so a long trajectory does not hold up a control tick:
+/// each [`Checker::step`] looks at no more than `budget` samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Checker {
+    segment: usize,
+    sample: usize,
+}
+
+impl Checker {
+    /// A check from the start.
+    pub const fn new() -> Self {
+        Self { segment: 0, sample: 0 }
+    }
+
+    /// Checks up to `budget` more samples; `Some` once the verdict is known.
+    pub fn step(
+        &mut self,
+        trajectory: &PiecewisePolynomial,
+        vehicle: &VehicleParams,
+        limits: &FeasibilityLimits,
+        budget: usize,
+    ) -> Option<Result<(), Infeasible>> {
+        let allowed_n = limits.thrust_fraction * vehicle.max_collective_thrust_n();
+        let rate_limit = vehicle.max_body_rate_radps * limits.rate_fraction;
+        let dt = limits.sample_dt_s.max(1e-4);
+        for _ in 0..budget {
+            let Some(seg) = trajectory.segment(self.segment) else { return Some(Ok(())) };
+            let steps = libm::ceilf(seg.duration_s / dt).max(1.0) as usize;
+            let tau = (self.sample as f32 * dt).min(seg.duration_s);
+            let segment = self.segment;
+            let time_s = trajectory.segment_start_s(segment).unwrap_or(0.0) + tau;
+            if self.sample >= steps {
+                self.segment += 1;
+                self.sample = 0;
+            } else {
+                self.sample += 1;
+            }
+            let fail = |violation| Some(Err(Infeasible { segment, time_s, violation }));
             let r = seg.evaluate_local(tau);
-            let time_s = start + tau;
-            let fail = |violation| Err(Infeasible { segment, time_s, violation });
             let f = r.acceleration_mps2 + crate::frames::Vec3::new(0.0, 0.0, GRAVITY_MPS2);
             let need_n = vehicle.mass_kg * f.norm();
             if need_n > allowed_n {
@@ -141,9 +177,26 @@ pub fn check(
                 }
             }
         }
+        None
     }
-    let _ = trajectory.duration_s();
-    Ok(())
+}
+
+/// Largest jumps between consecutive segments that still count as joined: position [m], velocity
+/// [m/s], acceleration [m/s²], yaw [rad] (f32 rounding of long segments stays well inside).
+pub const JOINT_TOLERANCE: [f32; 4] = [0.01, 0.05, 0.5, 0.01];
+
+/// The first segment that does not join the one before it in position, velocity, acceleration or
+/// yaw (within [`JOINT_TOLERANCE`]): a step in the reference the controllers would have to jump.
+pub fn first_discontinuity(trajectory: &PiecewisePolynomial) -> Option<usize> {
+    let segs = trajectory.segments();
+    (1..segs.len()).find(|&i| {
+        let a = segs[i - 1].evaluate_local(segs[i - 1].duration_s);
+        let b = segs[i].evaluate_local(0.0);
+        (a.position_m - b.position_m).norm() > JOINT_TOLERANCE[0]
+            || (a.velocity_mps - b.velocity_mps).norm() > JOINT_TOLERANCE[1]
+            || (a.acceleration_mps2 - b.acceleration_mps2).norm() > JOINT_TOLERANCE[2]
+            || (a.yaw_rad - b.yaw_rad).abs() > JOINT_TOLERANCE[3]
+    })
 }
 
 #[cfg(test)]
@@ -183,6 +236,34 @@ mod tests {
         let strict = FeasibilityLimits { max_tilt_rad: 5f32.to_radians(), ..FeasibilityLimits::default() };
         let e = check(&move_x(2.0, 3.0), &v, &strict).unwrap_err();
         assert!(matches!(e.violation, Violation::Tilt { .. }), "{e:?}");
+    }
+
+    #[test]
+    fn a_slice_at_a_time_reaches_the_same_verdict() {
+        let v = VehicleParams::reference();
+        let l = FeasibilityLimits::default();
+        for t in [move_x(2.0, 3.0), move_x(10.0, 0.6)] {
+            let mut c = Checker::new();
+            let mut slices = 0;
+            let verdict = loop {
+                slices += 1;
+                if let Some(v) = c.step(&t, &v, &l, 7) {
+                    break v;
+                }
+            };
+            assert_eq!(verdict, check(&t, &v, &l));
+            assert!(slices > 3);
+        }
+    }
+
+    #[test]
+    fn a_jump_between_segments_is_found() {
+        let t = move_x(2.0, 3.0);
+        assert_eq!(first_discontinuity(&t), None);
+        let mut segs = [t.segments()[0], t.segments()[1]];
+        segs[1].coeffs[1][0] += 0.5;
+        let jumped = PiecewisePolynomial::from_segments(&segs).unwrap();
+        assert_eq!(first_discontinuity(&jumped), Some(1));
     }
 
     #[test]

@@ -1,6 +1,11 @@
-//! Duplicate commands: a ground station that missed our COMMAND_ACK sends the command again (with a
-//! higher `confirmation`). The vehicle answers a repeat within [`REPEAT_WINDOW_US`] with the ack
-//! the first one got, without executing it again, so every command is idempotent on the wire.
+//! Duplicate commands: a ground station that missed our COMMAND_ACK sends the command again with a
+//! higher `confirmation`. The vehicle answers such a retry of the sender's *last* command, within
+//! [`REPEAT_WINDOW_US`], with the ACK the first one got, without executing it again.
+//!
+//! Only accepted commands that change something are remembered: a refusal is evaluated afresh (the
+//! vehicle may be ready now), and a query (REQUEST_MESSAGE, GET_MESSAGE_INTERVAL) must answer again.
+//! A different command from the same sender forgets its last one, so arm, disarm, arm runs three
+//! times.
 
 use cyb_core::time::TimeUs;
 use cyb_protocol::dialect::{MavCmd, MavResult};
@@ -48,7 +53,9 @@ impl CommandCache {
         })
     }
 
-    /// Remembers an executed command and its result.
+    /// Records an executed command: the sender's last one is forgotten, and this one remembered
+    /// when it was accepted and is not a query (module docs).
+    #[allow(deprecated)]
     pub fn remember(
         &mut self,
         now: TimeUs,
@@ -57,6 +64,20 @@ impl CommandCache {
         params: &[f32; 7],
         result: MavResult,
     ) {
+        for e in self.entries.iter_mut() {
+            if e.is_some_and(|e| e.sender == sender) {
+                *e = None;
+            }
+        }
+        let query = matches!(
+            command,
+            MavCmd::MAV_CMD_REQUEST_MESSAGE
+                | MavCmd::MAV_CMD_GET_MESSAGE_INTERVAL
+                | MavCmd::MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES
+        );
+        if result != MavResult::MAV_RESULT_ACCEPTED || query {
+            return;
+        }
         self.entries[self.next] = Some(Entry { sender, command, params: key(params), result, at: now });
         self.next = (self.next + 1) % SLOTS;
     }
@@ -78,5 +99,25 @@ mod tests {
         q[0] = 0.0;
         assert_eq!(c.repeat_of(TimeUs(1_000_000), (255, 190), cmd, &q), None, "other parameters");
         assert_eq!(c.repeat_of(TimeUs(REPEAT_WINDOW_US + 1), (255, 190), cmd, &p), None, "too late");
+    }
+
+    #[test]
+    fn refusals_queries_and_superseded_commands_are_not_remembered() {
+        let mut c = CommandCache::default();
+        let p = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let arm = MavCmd::MAV_CMD_COMPONENT_ARM_DISARM;
+        c.remember(TimeUs(0), (255, 190), arm, &p, MavResult::MAV_RESULT_DENIED);
+        assert_eq!(c.repeat_of(TimeUs(1), (255, 190), arm, &p), None, "a refusal is evaluated again");
+        c.remember(
+            TimeUs(0),
+            (255, 190),
+            MavCmd::MAV_CMD_REQUEST_MESSAGE,
+            &p,
+            MavResult::MAV_RESULT_ACCEPTED,
+        );
+        assert_eq!(c.repeat_of(TimeUs(1), (255, 190), MavCmd::MAV_CMD_REQUEST_MESSAGE, &p), None);
+        c.remember(TimeUs(0), (255, 190), arm, &p, MavResult::MAV_RESULT_ACCEPTED);
+        c.remember(TimeUs(1), (255, 190), MavCmd::MAV_CMD_NAV_LAND, &p, MavResult::MAV_RESULT_ACCEPTED);
+        assert_eq!(c.repeat_of(TimeUs(2), (255, 190), arm, &p), None, "not the sender's last command");
     }
 }

@@ -1,7 +1,8 @@
 //! The parameter protocol, vehicle side.
 //!
 //! - `PARAM_REQUEST_LIST` starts a paced download: one `PARAM_VALUE` every `interval`, index 0 to
-//!   count − 1, so a slow link is not flooded; a second request restarts it.
+//!   count − 1, so the link gets a steady trickle rather than a burst (at the default 1 ms, about
+//!   37 kB/s; a slow radio needs a longer interval); a second request restarts it.
 //! - `PARAM_REQUEST_READ` answers by name, or by index when the index is not −1.
 //! - `PARAM_SET` is always answered with a `PARAM_VALUE`: the new value when accepted, the current
 //!   value when refused (with a STATUSTEXT naming the allowed range, from the table's refusal).

@@ -27,7 +27,9 @@ pub fn text(args: core::fmt::Arguments<'_>) -> Text {
         fn write_str(&mut self, s: &str) -> core::fmt::Result {
             for c in s.chars() {
                 if self.0.push(c).is_err() {
-                    break;
+                    // Full: stop here, and refuse the rest, so no later, shorter character
+                    // lands after a gap.
+                    return Err(core::fmt::Error);
                 }
             }
             Ok(())

@@ -25,7 +25,12 @@ pub enum IntervalRefused {
     Unsupported,
     /// The interval is below the fastest this vehicle streams (1 ms) and not a special value.
     TooFast,
+    /// The interval is above [`MAX_INTERVAL_US`] (or not finite).
+    TooSlow,
 }
+
+/// Longest interval accepted [µs] (100 s); to stop a stream, send −1.
+pub const MAX_INTERVAL_US: f32 = 1e8;
 
 /// The stream table.
 #[derive(Clone, Debug)]
@@ -34,8 +39,8 @@ pub struct Streams {
 }
 
 impl Streams {
-    /// The table with each `(message id, default interval µs)`; extra entries past the capacity are
-    /// refused at build time by a panic in tests, and ignored here.
+    /// The table with each `(message id, default interval µs)`; entries past [`MAX_STREAMS`] are
+    /// ignored (the endpoint's own table has 13).
     pub fn new(defaults: &[(u32, u64)]) -> Self {
         let mut streams = heapless::Vec::new();
         for &(message_id, default_us) in defaults {
@@ -66,7 +71,9 @@ impl Streams {
             0
         } else if interval_us < 0.5 {
             s.default_us
-        } else if interval_us < 1000.0 || !interval_us.is_finite() {
+        } else if interval_us.is_nan() || interval_us > MAX_INTERVAL_US {
+            return Err(IntervalRefused::TooSlow);
+        } else if interval_us < 1000.0 {
             return Err(IntervalRefused::TooFast);
         } else {
             interval_us as u64
@@ -84,7 +91,7 @@ impl Streams {
                 continue;
             }
             emit(s.message_id);
-            let next = s.next_due_us + s.interval_us;
+            let next = s.next_due_us.saturating_add(s.interval_us);
             s.next_due_us = if next <= now.0 { now.0 + s.interval_us } else { next };
         }
     }
@@ -114,6 +121,8 @@ mod tests {
         assert_eq!(s.interval_us(30), Some(20_000));
         assert_eq!(s.set_interval(TimeUs(0), 99, 1e5), Err(IntervalRefused::Unsupported));
         assert_eq!(s.set_interval(TimeUs(0), 30, 10.0), Err(IntervalRefused::TooFast));
+        assert_eq!(s.set_interval(TimeUs(0), 30, 1e20), Err(IntervalRefused::TooSlow));
+        assert_eq!(s.set_interval(TimeUs(0), 30, f32::NAN), Err(IntervalRefused::TooSlow));
     }
 
     #[test]

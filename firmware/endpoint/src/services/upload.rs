@@ -17,6 +17,8 @@
 //! duplicated segment is ignored and the one wanted is asked for again; an out-of-order one is
 //! ignored the same way. A BEGIN with a new id abandons the upload in progress (its sender gets a
 //! CANCELLED ack). The CRC-32 runs over the bytes as received ([`cyb_protocol::trajectory_wire`]).
+//! A repeat of a finished upload's BEGIN or last segment gets its ACK again (an acceptance always,
+//! a refusal within two item timeouts); after that the same upload starts afresh.
 
 use cyb_core::time::TimeUs;
 use cyb_core::trajectory::{MAX_SEGMENTS, PiecewisePolynomial};
@@ -113,6 +115,9 @@ enum State {
         crc32: u32,
         result: CybTrajectoryResult,
         failed_segment: u16,
+        /// The CRC of what was received (0 when the upload ended before its last segment).
+        received_crc: u32,
+        at: TimeUs,
     },
 }
 
@@ -128,6 +133,10 @@ pub struct UploadReceiver {
 
 /// Sentinel for "no failed segment".
 pub const NO_SEGMENT: u16 = u16::MAX;
+
+/// Longest segment accepted [s]: longer ones are INVALID (and would make the feasibility check's
+/// sample count absurd).
+pub const MAX_SEGMENT_DURATION_S: f32 = 600.0;
 
 impl UploadReceiver {
     /// An idle receiver.
@@ -183,20 +192,22 @@ impl UploadReceiver {
             {
                 return out(UploadEvent::Request { to: from, id, seq: next });
             }
-            State::Finished { from: f, id, count, crc32, result, failed_segment }
+            State::Finished { from: f, id, count, crc32, result, failed_segment, received_crc, at }
                 if !cancel
                     && f == from
                     && id == m.trajectory_id
                     && count == m.segment_count
-                    && crc32 == m.crc32 =>
+                    && crc32 == m.crc32
+                    && self.replays(result, now, at) =>
             {
-                return out(Self::ack(from, id, result, failed_segment, 0));
+                return out(Self::ack(from, id, result, failed_segment, received_crc));
             }
             _ => {}
         }
         if cancel {
             if let State::Receiving { from: f, id, .. } | State::Checking { from: f, id, .. } = self.state
                 && id == m.trajectory_id
+                && f == from
             {
                 self.state = State::Idle;
                 return out(Self::ack(
@@ -265,7 +276,9 @@ impl UploadReceiver {
                 let wire = WireSegment::from_message(m);
                 wire.update_crc(digest);
                 let (from, id, count, crc32, flags) = (*f, *id, *count, *crc32, *flags);
-                if self.staging.try_push(wire.to_segment()).is_err() {
+                // A NaN duration is refused by `try_push`.
+                let too_long = wire.duration_s > MAX_SEGMENT_DURATION_S;
+                if too_long || self.staging.try_push(wire.to_segment()).is_err() {
                     self.state = State::Finished {
                         from,
                         id,
@@ -273,6 +286,8 @@ impl UploadReceiver {
                         crc32,
                         result: CybTrajectoryResult::CYB_TRAJECTORY_RESULT_INVALID,
                         failed_segment: m.seq,
+                        received_crc: 0,
+                        at: now,
                     };
                     return out(Self::ack(
                         from,
@@ -297,6 +312,8 @@ impl UploadReceiver {
                         crc32,
                         result: CybTrajectoryResult::CYB_TRAJECTORY_RESULT_CRC_MISMATCH,
                         failed_segment: NO_SEGMENT,
+                        received_crc: got,
+                        at: now,
                     };
                     return out(Self::ack(
                         from,
@@ -309,21 +326,42 @@ impl UploadReceiver {
                 self.state = State::Checking { from, id, count, crc32, flags };
                 out(UploadEvent::Complete { id, crc32 })
             }
-            State::Finished { from: f, id, count, result, failed_segment, .. }
-                if *f == from && *id == m.trajectory_id && m.seq + 1 == *count =>
+            State::Finished { from: f, id, count, result, failed_segment, received_crc, at, .. }
+                if *f == from
+                    && *id == m.trajectory_id
+                    && m.seq.checked_add(1) == Some(*count)
+                    && Self::replays_for(self.config, *result, now, *at) =>
             {
                 // The final segment again: our ACK was lost.
-                out(Self::ack(from, *id, *result, *failed_segment, 0))
+                out(Self::ack(from, *id, *result, *failed_segment, *received_crc))
             }
             _ => self.ignored_segments = self.ignored_segments.saturating_add(1),
         }
     }
 
-    /// The verdict on a complete upload; returns the ACK to send.
-    pub fn finish(&mut self, result: CybTrajectoryResult, failed_segment: u16) -> Option<UploadEvent> {
+    /// The verdict on a complete upload (its CRC matched); returns the ACK to send.
+    pub fn finish(
+        &mut self,
+        now: TimeUs,
+        result: CybTrajectoryResult,
+        failed_segment: u16,
+    ) -> Option<UploadEvent> {
         let State::Checking { from, id, count, crc32, .. } = self.state else { return None };
-        self.state = State::Finished { from, id, count, crc32, result, failed_segment };
+        self.state =
+            State::Finished { from, id, count, crc32, result, failed_segment, received_crc: crc32, at: now };
         Some(Self::ack(from, id, result, failed_segment, crc32))
+    }
+
+    /// Whether a finished upload's ACK is sent again for a repeat of its BEGIN or last segment:
+    /// an acceptance always (the sender missed it), any other result only within two item
+    /// timeouts of it; later, the same upload is a new attempt (the limits may have changed).
+    fn replays(&self, result: CybTrajectoryResult, now: TimeUs, at: TimeUs) -> bool {
+        Self::replays_for(self.config, result, now, at)
+    }
+
+    fn replays_for(config: UploadConfig, result: CybTrajectoryResult, now: TimeUs, at: TimeUs) -> bool {
+        result == CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED
+            || now.0.saturating_sub(at.0) <= 2 * config.item_timeout_us
     }
 
     /// Re-asks for a segment that did not arrive, and gives up after the retries.
@@ -337,7 +375,16 @@ impl UploadReceiver {
         if *retries >= self.config.max_retries {
             let (from, id, count, crc32) = (*from, *id, *count, *crc32);
             let result = CybTrajectoryResult::CYB_TRAJECTORY_RESULT_CANCELLED;
-            self.state = State::Finished { from, id, count, crc32, result, failed_segment: NO_SEGMENT };
+            self.state = State::Finished {
+                from,
+                id,
+                count,
+                crc32,
+                result,
+                failed_segment: NO_SEGMENT,
+                received_crc: 0,
+                at: now,
+            };
             return out(Self::ack(from, id, result, NO_SEGMENT, 0));
         }
         *retries += 1;

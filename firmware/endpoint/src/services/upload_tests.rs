@@ -86,7 +86,7 @@ fn a_clean_upload_requests_each_segment_then_completes() {
     assert!(matches!(done[..], [UploadEvent::Complete { id: 7, .. }]), "{done:?}");
     assert_eq!(rx.r.staged().len(), 4);
     assert_eq!(rx.r.staged().duration_s(), 1.0 + 2.0 + 3.0 + 4.0);
-    let ack = rx.r.finish(R::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT).unwrap();
+    let ack = rx.r.finish(TimeUs(2500), R::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT).unwrap();
     assert_eq!(result_of(&[ack]), Some(R::CYB_TRAJECTORY_RESULT_ACCEPTED));
     assert!(!rx.r.in_progress());
 }
@@ -182,10 +182,50 @@ fn a_lost_ack_is_recovered_by_repeating_the_last_segment_or_the_begin() {
     rx.begin(0, &begin(7, &s), false);
     rx.seg(1, &seg(7, &s, 0));
     rx.seg(2, &seg(7, &s, 1));
-    rx.r.finish(R::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT);
-    assert_eq!(result_of(&rx.seg(3, &seg(7, &s, 1))), Some(R::CYB_TRAJECTORY_RESULT_ACCEPTED));
+    rx.r.finish(TimeUs(2), R::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT);
+    let again = rx.seg(3, &seg(7, &s, 1));
+    assert_eq!(result_of(&again), Some(R::CYB_TRAJECTORY_RESULT_ACCEPTED));
+    let UploadEvent::Ack { crc32, .. } = again[0] else { panic!() };
+    assert_eq!(crc32, crc32_of(s.iter().copied()), "the replay carries the CRC received");
     assert_eq!(result_of(&rx.begin(4, &begin(7, &s), false)), Some(R::CYB_TRAJECTORY_RESULT_ACCEPTED));
     assert!(!rx.r.in_progress(), "a repeated BEGIN of a finished upload does not restart it");
+}
+
+#[test]
+fn a_refused_upload_can_be_retried_once_its_ack_is_old() {
+    let s = segments(2);
+    let mut m = begin(7, &s);
+    m.crc32 ^= 1;
+    let mut rx = Rx::new();
+    rx.begin(0, &m, false);
+    rx.seg(1, &seg(7, &s, 0));
+    assert_eq!(result_of(&rx.seg(2, &seg(7, &s, 1))), Some(R::CYB_TRAJECTORY_RESULT_CRC_MISMATCH));
+    assert_eq!(
+        result_of(&rx.begin(100_000, &m, false)),
+        Some(R::CYB_TRAJECTORY_RESULT_CRC_MISMATCH),
+        "replayed"
+    );
+    assert_eq!(rx.begin(1_000_000, &m, false), [request(0)], "a new attempt later");
+}
+
+#[test]
+fn hostile_sequence_numbers_and_durations_are_handled() {
+    let s = segments(1);
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    rx.seg(1, &seg(7, &s, 0));
+    rx.r.finish(TimeUs(2), R::CYB_TRAJECTORY_RESULT_ACCEPTED, NO_SEGMENT);
+    let mut last = seg(7, &s, 0);
+    last.seq = u16::MAX;
+    assert!(rx.seg(3, &last).is_empty(), "seq 65535 neither overflows nor replays");
+    let mut long = segments(1);
+    long[0].duration_s = 1e30;
+    rx.begin(10, &begin(8, &long), false);
+    let ev = rx.seg(11, &long[0].to_message(1, 1, 8, 0));
+    assert!(matches!(
+        ev[..],
+        [UploadEvent::Ack { result: R::CYB_TRAJECTORY_RESULT_INVALID, failed_segment: 0, .. }]
+    ));
 }
 
 #[test]
@@ -203,12 +243,15 @@ fn a_repeated_begin_mid_upload_resends_the_request_and_a_new_one_cancels_the_old
 }
 
 #[test]
-fn the_sender_can_cancel() {
+fn only_the_sender_can_cancel() {
     let s = segments(3);
     let mut rx = Rx::new();
     rx.begin(0, &begin(7, &s), false);
     let mut c = begin(7, &s);
     c.flags = CybTrajectoryFlags::CYB_TRAJECTORY_FLAGS_CANCEL;
+    let mut ev = Vec::new();
+    rx.r.on_begin(TimeUs(1), Peer { system: 254, component: 1 }, &c, false, &mut |e| ev.push(e));
+    assert!(rx.r.in_progress(), "another sender's cancel does not stop it");
     assert_eq!(result_of(&rx.begin(1, &c, false)), Some(R::CYB_TRAJECTORY_RESULT_CANCELLED));
     assert!(!rx.r.in_progress());
 }

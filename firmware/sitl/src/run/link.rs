@@ -10,6 +10,7 @@ use cyb_protocol::framing::Receiver;
 use cyb_protocol::{MavHeader, MavMessage};
 use std::io::{ErrorKind, Read, Write};
 use std::net::{SocketAddr, TcpListener, TcpStream, ToSocketAddrs, UdpSocket};
+use std::sync::mpsc;
 
 /// A parsed link string.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -58,17 +59,108 @@ struct Peer<T> {
     rx: Receiver,
 }
 
+/// Bytes a stream peer may have waiting to be written; past it, whole frames are dropped.
+const TX_BUFFER_BYTES: usize = 256 * 1024;
+
+/// The bytes a stream (TCP, pseudo-terminal) has not taken yet. A non-blocking write may take only
+/// part of a frame; the rest waits here, so the peer never sees half a frame followed by the next.
+#[derive(Default)]
+struct TxBuffer {
+    pending: Vec<u8>,
+}
+
+impl TxBuffer {
+    /// Queues a whole frame, or refuses it whole when the buffer is full.
+    fn queue(&mut self, frame: &[u8]) -> bool {
+        if self.pending.len() + frame.len() > TX_BUFFER_BYTES {
+            return false;
+        }
+        self.pending.extend_from_slice(frame);
+        true
+    }
+
+    /// Writes what the stream takes now; `Err` when the stream is gone.
+    fn flush(&mut self, w: &mut impl Write) -> std::io::Result<()> {
+        while !self.pending.is_empty() {
+            match w.write(&self.pending) {
+                Ok(0) => return Err(ErrorKind::WriteZero.into()),
+                Ok(n) => {
+                    self.pending.drain(..n);
+                }
+                Err(e) if e.kind() == ErrorKind::WouldBlock => return Ok(()),
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A stream peer: its IO, its receiver and what it has not taken yet.
+struct StreamPeer<T> {
+    io: T,
+    rx: Receiver,
+    tx: TxBuffer,
+}
+
+impl<T: Write> StreamPeer<T> {
+    fn new(io: T) -> Self {
+        Self { io, rx: Receiver::new(), tx: TxBuffer::default() }
+    }
+    /// Queues and writes a frame; returns the bytes dropped, or `Err` when the stream is gone.
+    fn send(&mut self, frame: &[u8]) -> std::io::Result<u64> {
+        let dropped = if self.tx.queue(frame) { 0 } else { frame.len() as u64 };
+        self.tx.flush(&mut self.io)?;
+        Ok(dropped)
+    }
+}
+
 /// Peers a UDP-in link answers: the most recent ones.
 const MAX_UDP_PEERS: usize = 8;
 /// TCP clients a TCP-in link serves.
 const MAX_TCP_CLIENTS: usize = 8;
 
 enum Transport {
-    UdpOut { socket: UdpSocket, remote: SocketAddr, rx: Receiver },
-    UdpIn { socket: UdpSocket, peers: Vec<Peer<SocketAddr>> },
-    TcpIn { listener: TcpListener, clients: Vec<Peer<TcpStream>> },
-    TcpOut { stream: Option<TcpStream>, remote: SocketAddr, rx: Receiver },
-    Pty { master: std::fs::File, rx: Receiver },
+    UdpOut {
+        socket: UdpSocket,
+        remote: SocketAddr,
+        rx: Receiver,
+    },
+    UdpIn {
+        socket: UdpSocket,
+        peers: Vec<Peer<SocketAddr>>,
+    },
+    TcpIn {
+        listener: TcpListener,
+        clients: Vec<StreamPeer<TcpStream>>,
+    },
+    /// Connected, or waiting for the background connector (it never blocks the loop).
+    TcpOut {
+        peer: Option<StreamPeer<TcpStream>>,
+        remote: SocketAddr,
+        connecting: Option<mpsc::Receiver<TcpStream>>,
+    },
+    Pty {
+        master: StreamPeer<std::fs::File>,
+    },
+}
+
+/// Connects to `remote` on a thread of its own, retrying every second, and hands the stream over.
+fn connect_in_background(remote: SocketAddr) -> mpsc::Receiver<TcpStream> {
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        loop {
+            if let Ok(s) = TcpStream::connect_timeout(&remote, std::time::Duration::from_secs(1))
+                && s.set_nonblocking(true).is_ok()
+            {
+                let _ = s.set_nodelay(true);
+                let _ = tx.send(s);
+                return;
+            }
+            std::thread::sleep(std::time::Duration::from_secs(1));
+        }
+    });
+    rx
 }
 
 /// One open link.
@@ -102,7 +194,8 @@ impl Link {
                 Transport::TcpIn { listener, clients: Vec::new() }
             }
             LinkSpec::TcpOut(a) => {
-                Transport::TcpOut { stream: None, remote: resolve(a).map_err(fail)?, rx: Receiver::new() }
+                let remote = resolve(a).map_err(fail)?;
+                Transport::TcpOut { peer: None, remote, connecting: Some(connect_in_background(remote)) }
             }
         };
         Ok(Self { name: describe(spec), transport, tx_dropped_bytes: 0 })
@@ -124,11 +217,11 @@ impl Link {
         // ground station has the port open.
         std::mem::forget(pty.slave);
         let path = path.to_string_lossy().into_owned();
-        let master = std::fs::File::from(pty.master);
+        let master = StreamPeer::new(std::fs::File::from(pty.master));
         Ok((
             Self {
                 name: format!("serial {path}"),
-                transport: Transport::Pty { master, rx: Receiver::new() },
+                transport: Transport::Pty { master },
                 tx_dropped_bytes: 0,
             },
             path,
@@ -168,37 +261,38 @@ impl Link {
                 while let Ok((stream, _)) = listener.accept() {
                     if clients.len() < MAX_TCP_CLIENTS && stream.set_nonblocking(true).is_ok() {
                         let _ = stream.set_nodelay(true);
-                        clients.push(Peer { io: stream, rx: Receiver::new() });
+                        clients.push(StreamPeer::new(stream));
                     }
                 }
                 clients.retain_mut(|c| read_stream(&mut c.io, &mut buf, &mut c.rx, &mut on_message));
             }
-            Transport::TcpOut { stream, remote, rx } => {
-                if stream.is_none()
-                    && let Ok(s) = TcpStream::connect_timeout(remote, std::time::Duration::from_millis(20))
-                    && s.set_nonblocking(true).is_ok()
+            Transport::TcpOut { peer, remote, connecting } => {
+                if let Some(rx) = connecting
+                    && let Ok(stream) = rx.try_recv()
                 {
-                    let _ = s.set_nodelay(true);
-                    *stream = Some(s);
+                    *peer = Some(StreamPeer::new(stream));
+                    *connecting = None;
                 }
-                if let Some(s) = stream
-                    && !read_stream(s, &mut buf, rx, &mut on_message)
+                if let Some(p) = peer
+                    && !read_stream(&mut p.io, &mut buf, &mut p.rx, &mut on_message)
                 {
-                    *stream = None;
+                    // The server went away: connect again, in the background.
+                    *peer = None;
+                    *connecting = Some(connect_in_background(*remote));
                 }
             }
-            Transport::Pty { master, rx } => {
-                while let Ok(n) = master.read(&mut buf) {
-                    if n == 0 {
-                        break;
-                    }
-                    rx.feed(&buf[..n], &mut on_message);
+            Transport::Pty { master } => loop {
+                match master.io.read(&mut buf) {
+                    Ok(n) if n > 0 => master.rx.feed(&buf[..n], &mut on_message),
+                    _ => break,
                 }
-            }
+            },
         }
     }
 
-    /// Sends one encoded frame to every peer of the link.
+    /// Sends one encoded frame to every peer of the link. A stream peer gets whole frames only:
+    /// what it cannot take now waits in its buffer, and a frame that does not fit is dropped whole
+    /// and counted in `tx_dropped_bytes`.
     pub fn send(&mut self, frame: &[u8]) {
         let mut dropped = 0u64;
         match &mut self.transport {
@@ -215,30 +309,27 @@ impl Link {
                 }
             }
             Transport::TcpIn { clients, .. } => {
-                clients.retain_mut(|c| match c.io.write_all(frame) {
-                    Ok(()) => true,
-                    Err(e) if e.kind() == ErrorKind::WouldBlock => {
-                        dropped += frame.len() as u64;
+                clients.retain_mut(|c| match c.send(frame) {
+                    Ok(d) => {
+                        dropped += d;
                         true
                     }
                     Err(_) => false,
                 });
             }
-            Transport::TcpOut { stream, .. } => {
-                if let Some(s) = stream
-                    && let Err(e) = s.write_all(frame)
-                {
-                    dropped += frame.len() as u64;
-                    if e.kind() != ErrorKind::WouldBlock {
-                        *stream = None;
+            Transport::TcpOut { peer, remote, connecting } => {
+                if let Some(p) = peer {
+                    match p.send(frame) {
+                        Ok(d) => dropped += d,
+                        Err(_) => {
+                            *peer = None;
+                            *connecting = Some(connect_in_background(*remote));
+                        }
                     }
                 }
             }
-            Transport::Pty { master, .. } => {
-                if master.write_all(frame).is_err() {
-                    dropped += frame.len() as u64;
-                }
-            }
+            // A pseudo-terminal nobody reads fills up; its frames are dropped whole, not half.
+            Transport::Pty { master } => dropped += master.send(frame).unwrap_or(frame.len() as u64),
         }
         self.tx_dropped_bytes += dropped;
     }
@@ -274,6 +365,46 @@ fn describe(spec: &LinkSpec) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A writer that takes at most `room` bytes per call, then blocks.
+    struct Trickle {
+        got: Vec<u8>,
+        room: usize,
+    }
+
+    impl Write for Trickle {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if self.room == 0 {
+                return Err(ErrorKind::WouldBlock.into());
+            }
+            let n = buf.len().min(self.room);
+            self.got.extend_from_slice(&buf[..n]);
+            self.room -= n;
+            Ok(n)
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_stream_that_takes_part_of_a_frame_gets_the_rest_later_in_order() {
+        let mut peer = StreamPeer::new(Trickle { got: Vec::new(), room: 5 });
+        assert_eq!(peer.send(b"frame-one;").unwrap(), 0);
+        assert_eq!(peer.send(b"frame-two;").unwrap(), 0);
+        assert_eq!(peer.io.got, b"frame");
+        peer.io.room = 100;
+        peer.send(b"three;").unwrap();
+        assert_eq!(peer.io.got, b"frame-one;frame-two;three;");
+        // A frame that does not fit the buffer is dropped whole.
+        peer.io.room = 0;
+        let big = vec![b'x'; TX_BUFFER_BYTES];
+        assert_eq!(peer.send(b"a;").unwrap(), 0);
+        assert_eq!(peer.send(&big).unwrap(), TX_BUFFER_BYTES as u64);
+        peer.io.room = usize::MAX;
+        peer.send(b"b;").unwrap();
+        assert!(peer.io.got.ends_with(b"three;a;b;"));
+    }
 
     #[test]
     fn link_strings_parse_and_bad_ones_say_what_is_allowed() {

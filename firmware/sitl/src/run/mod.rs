@@ -14,8 +14,9 @@ use crate::PositionSource;
 use crate::sensor_feed::{SensorFeed, feed_truth};
 use cyb_core::variants::EstimatorKind;
 use cyb_core::vehicle::VehicleParams;
-use cyb_endpoint::{Endpoint, EndpointConfig, Vehicle};
+use cyb_endpoint::{Applied, Endpoint, EndpointConfig, Vehicle};
 use cyb_params::{ParamId, ParamTable};
+use cyb_protocol::dialect::MavSeverity;
 use cyb_protocol::framing::Encoder;
 use cyb_sim::{SensorsConfig, SimConfig, Simulator};
 use link::{Link, LinkSpec};
@@ -145,9 +146,15 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
                 let truth = sim.truth();
                 feed_truth(&sim, vehicle.stack_mut(), &truth);
             }
-            let (commands, _applied) = vehicle.tick(now);
+            let (commands, applied) = vehicle.tick(now);
+            if let Applied::Refused(what) = applied {
+                endpoint.say(
+                    MavSeverity::MAV_SEVERITY_ERROR,
+                    format_args!("parameters not applied: {what} refused"),
+                );
+            }
             sim.step(&commands);
-            endpoint.poll(now, &vehicle, &mut |out| {
+            endpoint.poll(now, &mut vehicle, &mut |out| {
                 let frame = encoder.encode(out);
                 for l in links.iter_mut() {
                     l.send(frame.raw_bytes());
