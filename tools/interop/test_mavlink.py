@@ -224,6 +224,10 @@ def test_odometry_is_ned_frd_against_the_simulator_s_truth(vehicle):
     assert worst_p < 0.05 and worst_v < 0.15 and worst_q < 2.0
     # It ended north-east of the start and above the floor: NED signs.
     assert odom.x > 1.3 and odom.y > 0.8 and odom.z < -1.0, odom
+    # The reference it holds is the trajectory's end, in the same frame.
+    target = wait(vehicle, "POSITION_TARGET_LOCAL_NED")
+    assert math.dist((target.x, target.y, target.z), (1.5, 1.0, -1.2)) < 0.01, target
+    assert abs(target.yaw - math.pi / 2) < 0.01
 
 
 def test_an_upload_is_accepted_and_a_wrong_crc_leaves_the_old_trajectory(vehicle):

@@ -50,7 +50,7 @@ impl Default for EndpointConfig {
 }
 
 /// The streams and their default intervals [µs] (0 = off until requested).
-pub const DEFAULT_STREAMS: [(u32, u64); 13] = [
+pub const DEFAULT_STREAMS: [(u32, u64); 14] = [
     (HEARTBEAT_DATA::ID, 1_000_000),
     (SYS_STATUS_DATA::ID, 1_000_000),
     (EXTENDED_SYS_STATE_DATA::ID, 1_000_000),
@@ -58,6 +58,7 @@ pub const DEFAULT_STREAMS: [(u32, u64); 13] = [
     (ATTITUDE_QUATERNION_DATA::ID, 20_000),
     (LOCAL_POSITION_NED_DATA::ID, 33_333),
     (ODOMETRY_DATA::ID, 33_333),
+    (POSITION_TARGET_LOCAL_NED_DATA::ID, 33_333),
     (HIGHRES_IMU_DATA::ID, 20_000),
     (ESC_STATUS_DATA::ID, 100_000),
     (ACTUATOR_OUTPUT_STATUS_DATA::ID, 100_000),
@@ -601,6 +602,7 @@ impl Endpoint {
             ATTITUDE_QUATERNION_DATA::ID => telemetry::attitude_quaternion(v, now)?,
             LOCAL_POSITION_NED_DATA::ID => telemetry::local_position_ned(v, now)?,
             ODOMETRY_DATA::ID => telemetry::odometry(v)?,
+            POSITION_TARGET_LOCAL_NED_DATA::ID => telemetry::position_target(v, now)?,
             HIGHRES_IMU_DATA::ID => telemetry::highres_imu(v),
             ESC_STATUS_DATA::ID => telemetry::esc_status(v, now),
             ACTUATOR_OUTPUT_STATUS_DATA::ID => telemetry::actuator_output_status(v, now),

@@ -146,6 +146,37 @@ fn triangle_of_diagonal(d: [f32; 6]) -> [f32; 21] {
     out
 }
 
+/// POSITION_TARGET_LOCAL_NED: the reference the outer loop flies (position, velocity,
+/// acceleration and yaw, NED), so a ground station can draw it beside the estimate. `None` while
+/// no plan is flown.
+pub fn position_target(v: &Vehicle, now: TimeUs) -> Option<MavMessage> {
+    let st = v.stack();
+    if !st.mode().is_flying() {
+        return None;
+    }
+    let r = &st.reference().flat;
+    let p = Ned::from_world(&r.position_m).0;
+    let vel = Ned::from_world(&r.velocity_mps).0;
+    let a = Ned::from_world(&r.acceleration_mps2).0;
+    Some(MavMessage::POSITION_TARGET_LOCAL_NED(POSITION_TARGET_LOCAL_NED_DATA {
+        time_boot_ms: ms(now),
+        x: p[0],
+        y: p[1],
+        z: p[2],
+        vx: vel[0],
+        vy: vel[1],
+        vz: vel[2],
+        afx: a[0],
+        afy: a[1],
+        afz: a[2],
+        yaw: cyb_protocol::ned::yaw_ned(r.yaw_rad),
+        // Yaw rate from north, clockwise, is minus the ENU one.
+        yaw_rate: -r.yaw_rate_radps,
+        type_mask: PositionTargetTypemask::empty(),
+        coordinate_frame: MavFrame::MAV_FRAME_LOCAL_NED,
+    }))
+}
+
 /// ODOMETRY: position and velocity in local NED, the body frame FRD, covariances from the ESKF
 /// (diagonal; NaN first element when there is none, as the standard says).
 pub fn odometry(v: &Vehicle) -> Option<MavMessage> {

@@ -40,7 +40,7 @@ pub struct Streams {
 
 impl Streams {
     /// The table with each `(message id, default interval µs)`; entries past [`MAX_STREAMS`] are
-    /// ignored (the endpoint's own table has 13).
+    /// ignored (the endpoint's own table has 14).
     pub fn new(defaults: &[(u32, u64)]) -> Self {
         let mut streams = heapless::Vec::new();
         for &(message_id, default_us) in defaults {
