@@ -32,10 +32,10 @@
         <description>The vehicle is flying a trajectory; uploads are refused until it holds, lands or is disarmed.</description>
       </entry>
       <entry value="5" name="CYB_TRAJECTORY_RESULT_INVALID">
-        <description>A field is invalid: zero segments, a non-finite coefficient, a duration outside (0, 600] s, or a segment that does not join its predecessor in position, velocity, acceleration or yaw (failed_segment names it).</description>
+        <description>A field is invalid: zero segments, a non-finite coefficient, a non-positive duration, a total duration over 600 s, or a segment that does not join its predecessor in position, velocity, acceleration or yaw (failed_segment names it).</description>
       </entry>
       <entry value="6" name="CYB_TRAJECTORY_RESULT_CANCELLED">
-        <description>The upload was cancelled: by the sender (CYB_TRAJECTORY_BEGIN with segment_count 0 and the cancel flag), by a newer upload, or because a segment did not arrive after every retry.</description>
+        <description>The upload was cancelled: by its sender (CYB_TRAJECTORY_BEGIN with its trajectory_id and the cancel flag), by a newer upload, or because a segment did not arrive after every retry.</description>
       </entry>
     </enum>
     <enum name="CYB_TRAJECTORY_FLAGS" bitmask="true">

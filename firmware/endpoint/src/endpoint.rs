@@ -17,7 +17,7 @@ use crate::telemetry::{self, LoadedInfo};
 use crate::vehicle::{Applied, Vehicle};
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
-use cyb_core::trajectory::feasibility::{Checker, first_discontinuity};
+use cyb_core::trajectory::feasibility::first_discontinuity;
 use cyb_core::variants::{InnerKind, OuterKind};
 use cyb_params::{ParamId, SetRefused};
 use cyb_protocol::dialect::*;
@@ -25,6 +25,18 @@ use cyb_protocol::{MavHeader, MavMessage, Message, MessageData};
 
 /// The force-disarm magic number of MAV_CMD_COMPONENT_ARM_DISARM's param2.
 pub const FORCE_DISARM_MAGIC: f32 = 21196.0;
+
+/// Longest heartbeat interval a SET_MESSAGE_INTERVAL may ask for [µs].
+pub const HEARTBEAT_MAX_INTERVAL_US: f32 = 5e6;
+
+/// How long after its last failed outer step a fallback counts as one episode [µs]: within it, the
+/// reason stays in CYB_CONTROLLER_STATUS and no new STATUSTEXT is said.
+pub const FALLBACK_HOLD_US: u64 = 1_000_000;
+
+/// A message id from a command parameter: finite, whole and within MAVLink 2's 24 bits.
+fn message_id(p: f32) -> Option<u32> {
+    (p.is_finite() && (0.0..16_777_216.0).contains(&p) && libm::truncf(p) == p).then_some(p as u32)
+}
 
 /// Samples of an uploaded trajectory's feasibility check per poll (1 kHz): a 128-segment upload of
 /// a minute is checked in about 30 ms, without holding up any tick.
@@ -94,10 +106,8 @@ pub struct Endpoint {
     last_mode: FlightMode,
     last_fallbacks: u32,
     last_outer_faults: [u32; 4],
-    last_outer_ticks: u32,
+    last_fallback_at: Option<TimeUs>,
     fallback: CybFallbackReason,
-    /// An upload whose feasibility is being checked, a slice per poll: its id, CRC and progress.
-    checking: Option<(u32, u32, Checker)>,
     last_selection: Option<(OuterKind, InnerKind)>,
     pending: heapless::Deque<u32, 8>,
     counters: EndpointCounters,
@@ -119,9 +129,8 @@ impl Endpoint {
             last_mode: FlightMode::Disarmed,
             last_fallbacks: 0,
             last_outer_faults: [0; 4],
-            last_outer_ticks: 0,
+            last_fallback_at: None,
             fallback: CybFallbackReason::CYB_FALLBACK_REASON_NONE,
-            checking: None,
             last_selection: None,
             pending: heapless::Deque::new(),
             counters: EndpointCounters::default(),
@@ -243,11 +252,14 @@ impl Endpoint {
     fn upload_event(&mut self, e: UploadEvent, v: &mut Vehicle, now: TimeUs, out: Out<'_>) {
         match e {
             UploadEvent::Request { .. } | UploadEvent::Ack { .. } => self.upload_reply(e, out),
-            UploadEvent::Complete { id, crc32 } => {
+            UploadEvent::Complete { id, .. } => {
                 if let Some(seg) = first_discontinuity(self.upload.staged()) {
                     self.say(
                         MavSeverity::MAV_SEVERITY_ERROR,
-                        format_args!("traj {id}: seg {seg} does not join seg {} (position, velocity or acceleration jump)", seg - 1),
+                        format_args!(
+                            "traj {id}: seg {seg} does not join seg {} (position, velocity, acceleration or yaw jump)",
+                            seg - 1
+                        ),
                     );
                     self.finish_upload(
                         CybTrajectoryResult::CYB_TRAJECTORY_RESULT_INVALID,
@@ -257,8 +269,9 @@ impl Endpoint {
                         out,
                     );
                 } else {
-                    // The feasibility check runs a slice per poll (`CHECK_SAMPLES_PER_POLL`).
-                    self.checking = Some((id, crc32, Checker::new()));
+                    // The feasibility check runs a slice per poll (`CHECK_SAMPLES_PER_POLL`), inside
+                    // the receiver's state, against the limits of now.
+                    self.upload.start_check(v.feasibility_limits());
                 }
             }
         }
@@ -266,20 +279,16 @@ impl Endpoint {
 
     /// Advances the feasibility check of a complete upload; loads it when it passes.
     fn check_upload(&mut self, now: TimeUs, v: &mut Vehicle, out: Out<'_>) {
-        let Some((id, crc32, mut checker)) = self.checking.take() else { return };
-        let limits = v.feasibility_limits();
-        let verdict =
-            checker.step(self.upload.staged(), v.stack().vehicle(), &limits, CHECK_SAMPLES_PER_POLL);
+        let vehicle = *v.stack().vehicle();
+        let Some((id, crc32, verdict)) = self.upload.check_step(&vehicle, CHECK_SAMPLES_PER_POLL) else {
+            return;
+        };
         let (result, failed) = match verdict {
-            None => {
-                self.checking = Some((id, crc32, checker));
-                return;
-            }
-            Some(Err(inf)) => {
+            Err(inf) => {
                 self.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("traj {id} infeasible: {inf}"));
                 (CybTrajectoryResult::CYB_TRAJECTORY_RESULT_INFEASIBLE, inf.segment as u16)
             }
-            Some(Ok(())) => match v.stack_mut().load_trajectory(self.upload.staged()) {
+            Ok(()) => match v.stack_mut().load_trajectory(self.upload.staged()) {
                 Ok(()) => {
                     self.loaded = LoadedInfo { id, crc32 };
                     self.counters.uploads_accepted = self.counters.uploads_accepted.saturating_add(1);
@@ -448,8 +457,18 @@ impl Endpoint {
                 Some(m) => self.set_mode(now, m, v),
                 None => denied(self, "mode", &"unknown custom mode"),
             },
-            MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL if p[0] as u32 == HEARTBEAT_DATA::ID && p[1] < -0.5 => {
-                denied(self, "interval", &"the heartbeat cannot be turned off")
+            MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL
+            | MavCmd::MAV_CMD_GET_MESSAGE_INTERVAL
+            | MavCmd::MAV_CMD_REQUEST_MESSAGE
+                if message_id(p[0]).is_none() =>
+            {
+                denied(self, "message id", &p[0])
+            }
+            // Ground stations drop a link without heartbeats: at most 5 s apart, never off.
+            MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL
+                if p[0] as u32 == HEARTBEAT_DATA::ID && (p[1] < -0.5 || p[1] > HEARTBEAT_MAX_INTERVAL_US) =>
+            {
+                denied(self, "heartbeat interval", &"allowed 1000 us … 5 s")
             }
             MavCmd::MAV_CMD_SET_MESSAGE_INTERVAL => match self.streams.set_interval(now, p[0] as u32, p[1]) {
                 Ok(()) => R::MAV_RESULT_ACCEPTED,
@@ -486,7 +505,13 @@ impl Endpoint {
                     R::MAV_RESULT_ACCEPTED
                 }
                 // A stream that exists but has nothing to say yet (no state estimate).
-                None if self.streams.interval_us(p[0] as u32).is_some() => R::MAV_RESULT_TEMPORARILY_REJECTED,
+                None if self.streams.interval_us(p[0] as u32).is_some() => {
+                    self.say(
+                        MavSeverity::MAV_SEVERITY_INFO,
+                        format_args!("msg {}: nothing to send yet (no estimate)", p[0] as u32),
+                    );
+                    R::MAV_RESULT_TEMPORARILY_REJECTED
+                }
                 None => {
                     self.say(
                         MavSeverity::MAV_SEVERITY_WARNING,
@@ -646,7 +671,7 @@ impl Endpoint {
     pub fn poll(&mut self, now: TimeUs, v: &mut Vehicle, out: Out<'_>) {
         self.check_upload(now, v, out);
         let v: &Vehicle = v;
-        self.observe(v);
+        self.observe(now, v);
         if let Some(id) = self.param_list.poll(now) {
             out(&MavMessage::PARAM_VALUE(value_of(v.params(), id)));
         }
@@ -709,7 +734,7 @@ impl Endpoint {
     }
 
     /// Notices what changed by itself since the last poll.
-    fn observe(&mut self, v: &Vehicle) {
+    fn observe(&mut self, now: TimeUs, v: &Vehicle) {
         let mode = v.stack().mode();
         if mode != self.last_mode {
             self.say(MavSeverity::MAV_SEVERITY_INFO, format_args!("mode: {}", mode.name()));
@@ -720,14 +745,11 @@ impl Endpoint {
         // Which fault kinds struck since the last poll (the counters are per ControlFault).
         let c = v.stack().counters();
         let grew = |i: usize| c.outer_faults[i] > self.last_outer_faults[i];
-        // The outer loop runs slower than this poll: a poll between two outer steps keeps the
-        // reason; it clears only when an outer step went by without a fallback.
+        // One episode lasts until FALLBACK_HOLD_US after its last failed outer step, so a fault
+        // every other step is one episode, said once, not one per step.
         let reason = if c.outer_fallbacks == self.last_fallbacks {
-            if c.outer_ticks != self.last_outer_ticks {
-                CybFallbackReason::CYB_FALLBACK_REASON_NONE
-            } else {
-                self.fallback
-            }
+            let over = self.last_fallback_at.is_none_or(|t| now.0.saturating_sub(t.0) > FALLBACK_HOLD_US);
+            if over { CybFallbackReason::CYB_FALLBACK_REASON_NONE } else { self.fallback }
         } else if grew(1) || grew(0) {
             CybFallbackReason::CYB_FALLBACK_REASON_NON_FINITE
         } else if grew(2) {
@@ -749,10 +771,12 @@ impl Endpoint {
                 format_args!("{} failed: flying the {instead} fallback", outer.name()),
             );
         }
+        if c.outer_fallbacks != self.last_fallbacks {
+            self.last_fallback_at = Some(now);
+        }
         self.fallback = reason;
         self.last_fallbacks = c.outer_fallbacks;
         self.last_outer_faults = c.outer_faults;
-        self.last_outer_ticks = c.outer_ticks;
         let sel = v.stack().selection();
         let now_sel = Some((sel.outer, sel.inner));
         if self.last_selection.is_some() && self.last_selection != now_sel {

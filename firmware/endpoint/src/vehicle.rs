@@ -84,7 +84,9 @@ impl Vehicle {
         }
         if let Err(field) = self.stack.retune(&config) {
             // Undo the switch, so the stack stays as one consistent configuration.
-            let _ = self.stack.select(before.outer, before.inner);
+            if self.stack.select(before.outer, before.inner).is_err() {
+                return Applied::Refused("the tuning, and undoing the controller switch");
+            }
             return Applied::Refused(field);
         }
         Applied::Retuned

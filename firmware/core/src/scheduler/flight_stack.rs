@@ -11,6 +11,7 @@ use crate::supervisor::{
 };
 use crate::time::{DurationUs, TimeUs};
 use crate::trajectory::PiecewisePolynomial;
+use crate::trajectory::feasibility::{self, FeasibilityLimits};
 use crate::types::{
     BaroSample, FlatOutput, ImuBias, ImuSample, MagSample, Odometry, Reference, RotorCommands, RotorFeedback,
     ThrustRates, VehicleState, Wrench,
@@ -388,11 +389,24 @@ impl FlightStack {
             if distance_m > tolerance_m {
                 return Err(CommandRefusal::StartTooFar { distance_m, tolerance_m });
             }
+            // From the ground the plan flies as it is: it must start at rest, or the reference steps.
+            let speed = start.velocity_mps.norm();
+            if speed > START_AT_REST_MPS {
+                return Err(CommandRefusal::BadArgument {
+                    name: "trajectory start speed",
+                    value: speed,
+                    allowed: "at rest (≤ 0.1 m/s) to start on the ground",
+                });
+            }
             self.begin(now, FlightMode::Trajectory, ActivePlan::Loaded, AfterOnboard::Stay);
             return Ok(());
         }
-        let plan = plans::transfer(&from, &start, &self.plan_limits());
-        self.begin_onboard(now, FlightMode::Trajectory, plan, AfterOnboard::StartLoaded)
+        let plan =
+            plans::transfer(&from, &start, &self.plan_limits()).map_err(|_| CommandRefusal::PlanFailed)?;
+        // The vehicle's own plan is checked like an upload (a fast start close by swings back).
+        feasibility::check(&plan, &self.vehicle, &FeasibilityLimits::default())
+            .map_err(CommandRefusal::TransferInfeasible)?;
+        self.begin_onboard(now, FlightMode::Trajectory, Ok(plan), AfterOnboard::StartLoaded)
     }
 
     /// Brakes and holds where the vehicle can stop. Repeating it while holding is accepted.
@@ -766,6 +780,9 @@ fn plan_of<'a>(
         ActivePlan::Loaded => loaded.as_ref(),
     }
 }
+
+/// Fastest start a trajectory may have when it is started from the ground [m/s].
+const START_AT_REST_MPS: f32 = 0.1;
 
 /// Gain of the levelling fallback [1/s].
 const LEVEL_GAIN_PER_S: f32 = 6.0;

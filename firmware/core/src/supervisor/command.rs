@@ -31,6 +31,8 @@ pub enum CommandRefusal {
     NoEstimate,
     /// The onboard plan could not be built (a non-finite reference).
     PlanFailed,
+    /// The transfer to the trajectory's start would break a limit.
+    TransferInfeasible(crate::trajectory::feasibility::Infeasible),
     /// The argument is out of range.
     BadArgument {
         /// Which argument.
@@ -56,6 +58,9 @@ impl core::fmt::Display for CommandRefusal {
             CommandRefusal::InAir => f.write_str("in the air: land first, or force the disarm"),
             CommandRefusal::NoEstimate => f.write_str("no state estimate"),
             CommandRefusal::PlanFailed => f.write_str("could not plan from the current reference"),
+            CommandRefusal::TransferInfeasible(inf) => {
+                write!(f, "the transfer to the start is infeasible: {inf}")
+            }
             CommandRefusal::BadArgument { name, value, allowed } => {
                 write!(f, "{name} = {value}: allowed {allowed}")
             }

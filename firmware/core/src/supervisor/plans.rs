@@ -151,7 +151,7 @@ pub fn land(
     Ok(b.plan)
 }
 
-/// Stop, then fly to `target` (a trajectory's start, at rest) and arrive at rest.
+/// Stop, then fly to `target` (a trajectory's start) and arrive in its state ([`rest_to`]).
 pub fn transfer(
     from: &FlatOutput,
     target: &FlatOutput,
@@ -164,13 +164,15 @@ pub fn transfer(
 }
 
 /// From rest at `from` to `target`'s whole state (position, velocity, acceleration, yaw and its
-/// rate), so a trajectory that starts moving is joined without a step. The duration is that of
-/// the rest-to-rest move at `v_max_mps`, lengthened so that arriving at the target's speed needs
-/// no more than that mean speed.
+/// rate), so a trajectory that starts moving is joined without a step. The duration is the longer
+/// of the rest-to-rest move at `v_max_mps` and the time to reach the target's speed `V` at the
+/// braking deceleration, `2V/a_brake`. A start that moves fast close to the hold point makes the
+/// quintic swing back before it runs up; the caller checks the plan's feasibility.
 fn rest_to(from: &FlatOutput, target: &FlatOutput, v_max_mps: f32) -> PolySegment {
     let d = (target.position_m - from.position_m).norm();
     let v = v_max_mps.max(1e-3);
-    let t = MIN_SEGMENT_S.max(PEAK_SPEED_FACTOR * d / v).max(2.0 * target.velocity_mps.norm() / v);
+    let t =
+        MIN_SEGMENT_S.max(PEAK_SPEED_FACTOR * d / v).max(2.0 * target.velocity_mps.norm() / BRAKE_DECEL_MPS2);
     let mut coeffs = [[0.0; MAX_COEFFS]; 4];
     for (axis, c) in coeffs.iter_mut().take(3).enumerate() {
         let end = AxisState {

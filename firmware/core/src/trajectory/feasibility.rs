@@ -186,7 +186,8 @@ impl Checker {
 pub const JOINT_TOLERANCE: [f32; 4] = [0.01, 0.05, 0.5, 0.01];
 
 /// The first segment that does not join the one before it in position, velocity, acceleration or
-/// yaw (within [`JOINT_TOLERANCE`]): a step in the reference the controllers would have to jump.
+/// yaw (within [`JOINT_TOLERANCE`]; yaw modulo 2π, so a wrap at a joint is no jump): a step in the
+/// reference the controllers would have to jump.
 pub fn first_discontinuity(trajectory: &PiecewisePolynomial) -> Option<usize> {
     let segs = trajectory.segments();
     (1..segs.len()).find(|&i| {
@@ -195,7 +196,7 @@ pub fn first_discontinuity(trajectory: &PiecewisePolynomial) -> Option<usize> {
         (a.position_m - b.position_m).norm() > JOINT_TOLERANCE[0]
             || (a.velocity_mps - b.velocity_mps).norm() > JOINT_TOLERANCE[1]
             || (a.acceleration_mps2 - b.acceleration_mps2).norm() > JOINT_TOLERANCE[2]
-            || (a.yaw_rad - b.yaw_rad).abs() > JOINT_TOLERANCE[3]
+            || crate::math::wrap_angle_rad(a.yaw_rad - b.yaw_rad).abs() > JOINT_TOLERANCE[3]
     })
 }
 

@@ -20,8 +20,11 @@
 //! A repeat of a finished upload's BEGIN or last segment gets its ACK again (an acceptance always,
 //! a refusal within two item timeouts); after that the same upload starts afresh.
 
+use cyb_core::graph::Trajectory;
 use cyb_core::time::TimeUs;
+use cyb_core::trajectory::feasibility::{Checker, FeasibilityLimits, Infeasible};
 use cyb_core::trajectory::{MAX_SEGMENTS, PiecewisePolynomial};
+use cyb_core::vehicle::VehicleParams;
 use cyb_protocol::dialect::{
     CYB_TRAJECTORY_BEGIN_DATA, CYB_TRAJECTORY_SEGMENT_DATA, CybTrajectoryFlags, CybTrajectoryResult,
 };
@@ -100,13 +103,17 @@ enum State {
         asked_at: TimeUs,
         digest: crc::Digest<'static, u32>,
     },
-    /// Waiting for the caller's verdict on a complete upload.
+    /// Every segment arrived and the CRC matched: the feasibility check runs a slice per poll
+    /// ([`UploadReceiver::check_step`]) against the limits of when it started. Leaving this state
+    /// (a cancel, a newer upload) drops the check with it, so a stale check can never load anything.
     Checking {
         from: Peer,
         id: u32,
         count: u16,
         crc32: u32,
         flags: u8,
+        /// `None` until [`UploadReceiver::start_check`].
+        check: Option<(Checker, FeasibilityLimits)>,
     },
     Finished {
         from: Peer,
@@ -129,19 +136,26 @@ pub struct UploadReceiver {
     staging: PiecewisePolynomial,
     /// Segments that were duplicates, out of order or for another upload.
     ignored_segments: u32,
+    ignored_cancels: u32,
 }
 
 /// Sentinel for "no failed segment".
 pub const NO_SEGMENT: u16 = u16::MAX;
 
-/// Longest segment accepted [s]: longer ones are INVALID (and would make the feasibility check's
-/// sample count absurd).
-pub const MAX_SEGMENT_DURATION_S: f32 = 600.0;
+/// Longest trajectory accepted [s]: a segment that takes the total past it is INVALID. It bounds
+/// the feasibility check: 600 s at 10 ms is 60 000 samples, 0.3 s at 200 samples per 1 kHz poll.
+pub const MAX_TRAJECTORY_DURATION_S: f32 = 600.0;
 
 impl UploadReceiver {
     /// An idle receiver.
     pub fn new(config: UploadConfig) -> Self {
-        Self { config, state: State::Idle, staging: PiecewisePolynomial::new(), ignored_segments: 0 }
+        Self {
+            config,
+            state: State::Idle,
+            staging: PiecewisePolynomial::new(),
+            ignored_segments: 0,
+            ignored_cancels: 0,
+        }
     }
 
     /// True while segments are being received or checked.
@@ -152,6 +166,33 @@ impl UploadReceiver {
     /// Segments ignored so far (duplicates, out of order, stale).
     pub fn ignored_segments(&self) -> u32 {
         self.ignored_segments
+    }
+
+    /// Cancels that matched no upload of theirs, ignored.
+    pub fn ignored_cancels(&self) -> u32 {
+        self.ignored_cancels
+    }
+
+    /// Starts the feasibility check of the complete upload against `limits` (taken now, so a
+    /// parameter change in the middle does not mix two sets of limits).
+    pub fn start_check(&mut self, limits: FeasibilityLimits) {
+        if let State::Checking { check, .. } = &mut self.state {
+            *check = Some((Checker::new(), limits));
+        }
+    }
+
+    /// Runs up to `budget` samples of the check; `Some((id, crc, verdict))` once it is known. The
+    /// caller then loads the staged trajectory (or not) and calls [`UploadReceiver::finish`].
+    pub fn check_step(
+        &mut self,
+        vehicle: &VehicleParams,
+        budget: usize,
+    ) -> Option<(u32, u32, Result<(), Infeasible>)> {
+        let State::Checking { id, crc32, check: Some((checker, limits)), .. } = &mut self.state else {
+            return None;
+        };
+        let verdict = checker.step(&self.staging, vehicle, limits, budget)?;
+        Some((*id, *crc32, verdict))
     }
 
     /// The complete upload, after [`UploadEvent::Complete`].
@@ -183,6 +224,16 @@ impl UploadReceiver {
         let cancel = m.flags.contains(CybTrajectoryFlags::CYB_TRAJECTORY_FLAGS_CANCEL);
         // A repeated BEGIN: re-send what the first one got, change nothing.
         match self.state {
+            // Being checked: the ACK follows when the check ends.
+            State::Checking { from: f, id, count, crc32, .. }
+                if !cancel
+                    && f == from
+                    && id == m.trajectory_id
+                    && count == m.segment_count
+                    && crc32 == m.crc32 =>
+            {
+                return;
+            }
             State::Receiving { from: f, id, count, crc32, next, .. }
                 if !cancel
                     && f == from
@@ -218,13 +269,10 @@ impl UploadReceiver {
                     0,
                 ));
             }
-            return out(Self::ack(
-                from,
-                m.trajectory_id,
-                CybTrajectoryResult::CYB_TRAJECTORY_RESULT_CANCELLED,
-                NO_SEGMENT,
-                0,
-            ));
+            // Nothing of this sender's with this id is in progress: there is nothing to cancel, and
+            // saying CANCELLED would mislead a sender whose upload goes on.
+            self.ignored_cancels = self.ignored_cancels.saturating_add(1);
+            return;
         }
         let refuse = |result| Self::ack(from, m.trajectory_id, result, NO_SEGMENT, 0);
         if busy {
@@ -236,8 +284,9 @@ impl UploadReceiver {
         if usize::from(m.segment_count) > MAX_SEGMENTS {
             return out(refuse(CybTrajectoryResult::CYB_TRAJECTORY_RESULT_TOO_MANY_SEGMENTS));
         }
-        // A new upload abandons the one in progress, and says so to its sender.
-        if let State::Receiving { from: f, id, .. } = self.state {
+        // A new upload abandons the one in progress (received or being checked), and says so to its
+        // sender.
+        if let State::Receiving { from: f, id, .. } | State::Checking { from: f, id, .. } = self.state {
             out(Self::ack(f, id, CybTrajectoryResult::CYB_TRAJECTORY_RESULT_CANCELLED, NO_SEGMENT, 0));
         }
         self.staging.clear();
@@ -277,7 +326,7 @@ impl UploadReceiver {
                 wire.update_crc(digest);
                 let (from, id, count, crc32, flags) = (*f, *id, *count, *crc32, *flags);
                 // A NaN duration is refused by `try_push`.
-                let too_long = wire.duration_s > MAX_SEGMENT_DURATION_S;
+                let too_long = self.staging.duration_s() + wire.duration_s > MAX_TRAJECTORY_DURATION_S;
                 if too_long || self.staging.try_push(wire.to_segment()).is_err() {
                     self.state = State::Finished {
                         from,
@@ -323,7 +372,7 @@ impl UploadReceiver {
                         got,
                     ));
                 }
-                self.state = State::Checking { from, id, count, crc32, flags };
+                self.state = State::Checking { from, id, count, crc32, flags, check: None };
                 out(UploadEvent::Complete { id, crc32 })
             }
             State::Finished { from: f, id, count, result, failed_segment, received_crc, at, .. }

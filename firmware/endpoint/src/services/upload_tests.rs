@@ -255,3 +255,55 @@ fn only_the_sender_can_cancel() {
     assert_eq!(result_of(&rx.begin(1, &c, false)), Some(R::CYB_TRAJECTORY_RESULT_CANCELLED));
     assert!(!rx.r.in_progress());
 }
+
+#[test]
+fn a_check_in_progress_ends_with_a_new_upload_and_a_retried_begin_waits_for_it() {
+    let v = cyb_core::vehicle::VehicleParams::reference();
+    let s = segments(2);
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    rx.seg(1, &seg(7, &s, 0));
+    rx.seg(2, &seg(7, &s, 1));
+    rx.r.start_check(cyb_core::trajectory::feasibility::FeasibilityLimits::default());
+    assert!(rx.r.check_step(&v, 3).is_none(), "not done after 3 samples");
+    // The sender, waiting for its ACK, repeats the BEGIN: nothing changes, the check goes on.
+    assert!(rx.begin(3, &begin(7, &s), false).is_empty());
+    // Another upload starts: the first one's sender hears CANCELLED, and its check is gone.
+    let ev = rx.begin(4, &begin(8, &s), false);
+    assert_eq!(result_of(&ev), Some(R::CYB_TRAJECTORY_RESULT_CANCELLED));
+    assert!(matches!(ev[0], UploadEvent::Ack { id: 7, .. }));
+    assert!(rx.r.check_step(&v, usize::MAX).is_none(), "no stale verdict");
+    // The new one is checked from its own start once complete.
+    rx.seg(5, &seg(8, &s, 0));
+    rx.seg(6, &seg(8, &s, 1));
+    rx.r.start_check(cyb_core::trajectory::feasibility::FeasibilityLimits::default());
+    let (id, _, verdict) = rx.r.check_step(&v, usize::MAX).unwrap();
+    assert_eq!((id, verdict), (8, Ok(())));
+}
+
+#[test]
+fn a_cancel_that_matches_nothing_is_ignored_not_answered() {
+    let s = segments(2);
+    let mut rx = Rx::new();
+    let mut c = begin(9, &s);
+    c.flags = CybTrajectoryFlags::CYB_TRAJECTORY_FLAGS_CANCEL;
+    assert!(rx.begin(0, &c, false).is_empty());
+    assert_eq!(rx.r.ignored_cancels(), 1);
+}
+
+#[test]
+fn a_trajectory_longer_than_ten_minutes_is_invalid_at_the_segment_that_crosses() {
+    let mut s = segments(3);
+    for w in &mut s {
+        w.duration_s = 250.0;
+    }
+    let mut rx = Rx::new();
+    rx.begin(0, &begin(7, &s), false);
+    rx.seg(1, &seg(7, &s, 0));
+    rx.seg(2, &seg(7, &s, 1));
+    let ev = rx.seg(3, &seg(7, &s, 2));
+    assert!(matches!(
+        ev[..],
+        [UploadEvent::Ack { result: R::CYB_TRAJECTORY_RESULT_INVALID, failed_segment: 2, .. }]
+    ));
+}
