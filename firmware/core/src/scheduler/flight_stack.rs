@@ -439,9 +439,10 @@ impl FlightStack {
     }
 
     /// Live tuning, applied between ticks: the geometric gains, the inner loops' tunings, the
-    /// allocation's weights, the supervisor's thresholds and the estimate timeout. Rates and the selection are not changed
-    /// here (see [`FlightStack::select`]). Controllers keep their state. On `Err` (the inner loop
-    /// refused its tuning; the field is named) nothing changed.
+    /// allocation's weights, the supervisor's thresholds and the estimate timeout. Rates and the
+    /// selection are not changed here (see [`FlightStack::select`]). Controllers keep their state.
+    /// On `Err` (the allocation or the inner loop refused its tuning; the field is named) nothing
+    /// changed.
     pub fn retune(&mut self, config: &StackConfig) -> Result<(), &'static str> {
         config.allocation.validate().map_err(|e| e.field)?;
         self.inner.retune(&config.inner)?;

@@ -1,15 +1,18 @@
 //! Flight modes and the transitions between them.
 //!
 //! ```text
-//!            arm                takeoff               (plan ends)
-//! Disarmed ───────> Idle ───────────────> Takeoff ─────────────> Hold <──┐
-//!    ^  ^            │ start (trajectory starts at the vehicle)    │  ^    │ hold / (ends in the air)
-//!    │  │(idle_      v                                    start  v  │    │
-//!    │  │ disarm_s) Trajectory <───────────────────────────────────┘  │    │
-//!    │  └─────────── │ (ends on the ground, landed for landed_hold_s) └────┘
-//!    │               v land (from Takeoff, Hold or Trajectory)
-//!    └─(landed)──── Land
-//! kill / disarm: any mode → Disarmed (a disarm in the air needs force)
+//! from                             event                                              to
+//! Disarmed                         arm (estimate ready and fresh, resting on ground)  Idle
+//! Idle                             takeoff                                            Takeoff
+//! Idle                             start (trajectory begins at the vehicle, at rest)  Trajectory
+//! Idle                             land, or idle_disarm_s with nothing to do          Disarmed
+//! Takeoff                          its plan ends                                      Hold
+//! Takeoff, Hold                    start (after a transfer to the start)              Trajectory
+//! Trajectory                       it ends in the air                                 Hold
+//! Takeoff, Trajectory, Land        hold                                               Hold
+//! Takeoff, Hold, Trajectory        land                                               Land
+//! Trajectory, Land                 plan ended on the ground, landed for landed_hold_s Disarmed
+//! any                              kill; disarm (in the air only when forced)         Disarmed
 //! ```
 //!
 //! "Landed" means the active plan has ended on the ground (its final reference is within
