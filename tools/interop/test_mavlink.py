@@ -31,6 +31,21 @@ def test_heartbeat_is_that_of_a_quadrotor_and_arrives_at_1_hz(vehicle):
     assert 0.9 <= period <= 1.1, period
 
 
+def test_what_a_stock_ground_station_asks_on_connect_is_answered(vehicle):
+    vehicle.mav.mission_request_list_send(1, 1, M.MAV_MISSION_TYPE_MISSION)
+    count = wait(vehicle, "MISSION_COUNT")
+    assert count is not None and count.count == 0 and count.mission_type == M.MAV_MISSION_TYPE_MISSION
+    vehicle.mav.timesync_send(0, 123456789)
+    sync = wait(vehicle, "TIMESYNC", cond=lambda t: t.ts1 == 123456789)
+    assert sync is not None and sync.tc1 > 0
+    command(vehicle, M.MAV_CMD_REQUEST_MESSAGE, M.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
+    vehicle.mav.command_long_send(1, 1, M.MAV_CMD_REQUEST_MESSAGE, 0, M.MAVLINK_MSG_ID_AUTOPILOT_VERSION, 0, 0, 0, 0, 0, 0)
+    av = wait(vehicle, "AUTOPILOT_VERSION")
+    assert av is not None
+    assert av.capabilities & M.MAV_PROTOCOL_CAPABILITY_MAVLINK2
+    assert av.capabilities & M.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST
+
+
 def metadata():
     out = subprocess.run(
         [str(ROOT / "target" / "release" / "cyb-params-doc"), "--json"], check=True, capture_output=True, text=True

@@ -196,6 +196,24 @@ impl Endpoint {
                 let p = [m.param1, m.param2, m.param3, m.param4, m.x as f32, m.y as f32, m.z];
                 self.command_with_ack(now, peer, m.command, &p, 0, v, out);
             }
+            // Stock ground stations ask for the mission, fence and rally lists on connect. This
+            // vehicle flies uploaded polynomials, not missions: every list is empty, said at once so
+            // they do not time out and retry.
+            MavMessage::MISSION_REQUEST_LIST(m) => out(&MavMessage::MISSION_COUNT(MISSION_COUNT_DATA {
+                count: 0,
+                target_system: peer.system,
+                target_component: peer.component,
+                mission_type: m.mission_type,
+                opaque_id: 0,
+            })),
+            // TIMESYNC: a request (tc1 = 0) is answered with our clock [ns] and its own timestamp,
+            // so the sender can estimate the offset and the round trip.
+            MavMessage::TIMESYNC(m) if m.tc1 == 0 => out(&MavMessage::TIMESYNC(TIMESYNC_DATA {
+                tc1: (now.0 as i64).saturating_mul(1000),
+                ts1: m.ts1,
+                target_system: peer.system,
+                target_component: peer.component,
+            })),
             MavMessage::CYB_TRAJECTORY_BEGIN(m) => {
                 let busy = v.stack().mode() == FlightMode::Trajectory;
                 let mut events = heapless::Vec::<UploadEvent, 2>::new();

@@ -302,3 +302,34 @@ fn a_controller_fallback_is_said_and_shows_in_the_status() {
     assert_eq!(s.fallback, CybFallbackReason::CYB_FALLBACK_REASON_NON_FINITE);
     assert!(s.fallback_count > 0);
 }
+
+#[test]
+fn mission_lists_are_empty_and_timesync_requests_are_answered() {
+    let mut r = Rig::new();
+    r.run(5);
+    r.send(MavMessage::MISSION_REQUEST_LIST(MISSION_REQUEST_LIST_DATA {
+        target_system: 1,
+        target_component: 1,
+        mission_type: MavMissionType::MAV_MISSION_TYPE_FENCE,
+    }));
+    let count = r.take().into_iter().find_map(|m| match m {
+        MavMessage::MISSION_COUNT(c) => Some(c),
+        _ => None,
+    });
+    let c = count.expect("MISSION_COUNT");
+    assert_eq!((c.count, c.mission_type, c.target_system), (0, MavMissionType::MAV_MISSION_TYPE_FENCE, 255));
+    r.send(MavMessage::TIMESYNC(TIMESYNC_DATA { tc1: 0, ts1: 42, target_system: 1, target_component: 1 }));
+    let sync: Vec<TIMESYNC_DATA> = r
+        .take()
+        .into_iter()
+        .filter_map(|m| match m {
+            MavMessage::TIMESYNC(t) => Some(t),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(sync.len(), 1);
+    assert_eq!((sync[0].tc1, sync[0].ts1), (r.now.0 as i64 * 1000, 42));
+    // A response (tc1 ≠ 0) is not answered again.
+    r.send(MavMessage::TIMESYNC(TIMESYNC_DATA { tc1: 5, ts1: 42, target_system: 1, target_component: 1 }));
+    assert!(r.take().is_empty());
+}
