@@ -13,8 +13,9 @@
 //! Every value that crosses the wire goes through a function of this module, and each has a
 //! round-trip test.
 
-use core::f32::consts::{FRAC_PI_2, PI};
+use core::f32::consts::FRAC_PI_2;
 use cyb_core::frames::{Attitude, Body, Vec3, World};
+use cyb_core::math::wrap_angle_rad;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion};
 
 /// A vector in local NED [x north, y east, z down], as MAVLink sends it.
@@ -82,22 +83,12 @@ pub fn attitude_from_ned_frd(q: [f32; 4]) -> Option<Attitude> {
 
 /// Yaw from north, clockwise (NED), wrapped to (−π, π], from yaw from east, counter-clockwise (ENU).
 pub fn yaw_ned(yaw_enu_rad: f32) -> f32 {
-    wrap_pi(FRAC_PI_2 - yaw_enu_rad)
+    wrap_angle_rad(FRAC_PI_2 - yaw_enu_rad)
 }
 
 /// The inverse of [`yaw_ned`].
 pub fn yaw_enu(yaw_ned_rad: f32) -> f32 {
-    wrap_pi(FRAC_PI_2 - yaw_ned_rad)
-}
-
-/// Wraps an angle to (−π, π].
-pub fn wrap_pi(a: f32) -> f32 {
-    let mut w = libm::fmodf(a + PI, 2.0 * PI);
-    if w < 0.0 {
-        w += 2.0 * PI;
-    }
-    let w = w - PI;
-    if w <= -PI { w + 2.0 * PI } else { w }
+    wrap_angle_rad(FRAC_PI_2 - yaw_ned_rad)
 }
 
 /// The diagonal of a 3×3 world-ENU covariance block, in NED order (north, east, down variances).
@@ -165,10 +156,10 @@ mod tests {
     #[test]
     fn yaw_round_trips_and_matches_the_quaternion() {
         for &y in &[0.0, 0.5, -0.5, 2.0, -3.0, 3.1] {
-            assert!(close(wrap_pi(yaw_enu(yaw_ned(y)) - y), 0.0), "{y}");
+            assert!(close(wrap_angle_rad(yaw_enu(yaw_ned(y)) - y), 0.0), "{y}");
             let q = quaternion_ned_frd(&Attitude::from_euler_rad(0.0, 0.0, y));
             let psi = 2.0 * libm::atan2f(q[3], q[0]);
-            assert!(close(wrap_pi(psi - yaw_ned(y)), 0.0), "{y}: {psi}");
+            assert!(close(wrap_angle_rad(psi - yaw_ned(y)), 0.0), "{y}: {psi}");
         }
     }
 

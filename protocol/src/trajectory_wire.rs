@@ -138,7 +138,7 @@ mod tests {
             assert!((n - enu.position_m.y()).abs() < 1e-4);
             assert!((e - enu.position_m.x()).abs() < 1e-4);
             assert!((d + enu.position_m.z()).abs() < 1e-4);
-            assert!((crate::ned::wrap_pi(yaw - crate::ned::yaw_ned(enu.yaw_rad))).abs() < 1e-4);
+            assert!((cyb_core::math::wrap_angle_rad(yaw - crate::ned::yaw_ned(enu.yaw_rad))).abs() < 1e-4);
             assert_eq!(w.evaluate_local(tau).position_m, enu.position_m);
         }
     }

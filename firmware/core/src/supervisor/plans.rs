@@ -9,7 +9,7 @@
 //!   `T = max(T_min, 15d/(8 v_max))`; yaw turns the short way round in the same time.
 //! - **Hold** is a brake and then a resting segment; the sampler holds the end point for ever.
 
-use crate::frames::{Vec3, World};
+use crate::frames::Vec3;
 use crate::graph::Trajectory;
 use crate::trajectory::{
     AxisState, MAX_COEFFS, PEAK_SPEED_FACTOR, PiecewisePolynomial, PolySegment, TrajectoryError, quintic,
@@ -68,24 +68,6 @@ fn unwrap_near(angle: f32, near: f32) -> f32 {
     near + crate::math::wrap_angle_rad(angle - near)
 }
 
-/// A minimum-jerk move between two resting points (module docs).
-fn rest_to_rest(
-    from: Vec3<World>,
-    yaw_from: f32,
-    to: Vec3<World>,
-    yaw_to: f32,
-    v_max_mps: f32,
-) -> PolySegment {
-    let d = (to - from).norm();
-    let t = MIN_SEGMENT_S.max(PEAK_SPEED_FACTOR * d / v_max_mps.max(1e-3));
-    let mut coeffs = [[0.0; MAX_COEFFS]; 4];
-    for (axis, c) in coeffs.iter_mut().take(3).enumerate() {
-        *c = quintic(AxisState::rest(from.raw()[axis]), AxisState::rest(to.raw()[axis]), t);
-    }
-    coeffs[3] = quintic(AxisState::rest(yaw_from), AxisState::rest(unwrap_near(yaw_to, yaw_from)), t);
-    PolySegment { duration_s: t, coeffs }
-}
-
 /// The plan being built, with its end state.
 struct Builder {
     plan: PiecewisePolynomial,
@@ -122,7 +104,7 @@ pub fn takeoff(
 ) -> Result<PiecewisePolynomial, TrajectoryError> {
     let mut b = Builder::new();
     let top = from.position_m + Vec3::new(0.0, 0.0, height_m);
-    b.push(rest_to_rest(from.position_m, from.yaw_rad, top, from.yaw_rad, limits.takeoff_speed_mps))?;
+    b.push(rest_to(from, &FlatOutput::hover(top, from.yaw_rad), limits.takeoff_speed_mps))?;
     let end = b.end();
     b.rest(&end)?;
     Ok(b.plan)
@@ -145,7 +127,7 @@ pub fn land(
     let mut b = Builder::new();
     let stopped = b.brake_from(from)?;
     let floor = Vec3::new(stopped.position_m.x(), stopped.position_m.y(), ground_z_m);
-    b.push(rest_to_rest(stopped.position_m, stopped.yaw_rad, floor, stopped.yaw_rad, limits.land_speed_mps))?;
+    b.push(rest_to(&stopped, &FlatOutput::hover(floor, stopped.yaw_rad), limits.land_speed_mps))?;
     let end = b.end();
     b.rest(&end)?;
     Ok(b.plan)
@@ -164,8 +146,9 @@ pub fn transfer(
 }
 
 /// From rest at `from` to `target`'s whole state (position, velocity, acceleration, yaw and its
-/// rate), so a trajectory that starts moving is joined without a step. The duration is the longer
-/// of the rest-to-rest move at `v_max_mps` and the time to reach the target's speed `V` at the
+/// rate), so a trajectory that starts moving is joined without a step; with `target` at rest it is
+/// the minimum-jerk move of the module docs. The duration is the longer of the rest-to-rest move at
+/// `v_max_mps` and the time to reach the target's speed `V` at the
 /// braking deceleration, `2V/a_brake`. A start that moves fast close to the hold point makes the
 /// quintic swing back before it runs up; the caller checks the plan's feasibility.
 fn rest_to(from: &FlatOutput, target: &FlatOutput, v_max_mps: f32) -> PolySegment {
