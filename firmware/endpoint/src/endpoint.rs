@@ -297,8 +297,8 @@ impl Endpoint {
 
     /// Advances the feasibility check of a complete upload; loads it when it passes.
     fn check_upload(&mut self, now: TimeUs, v: &mut Vehicle, out: Out<'_>) {
-        let vehicle = *v.stack().vehicle();
-        let Some((id, crc32, verdict)) = self.upload.check_step(&vehicle, CHECK_SAMPLES_PER_POLL) else {
+        let Some((id, crc32, verdict)) = self.upload.check_step(v.stack().vehicle(), CHECK_SAMPLES_PER_POLL)
+        else {
             return;
         };
         let (result, failed) = match verdict {
@@ -369,17 +369,13 @@ impl Endpoint {
         out: Out<'_>,
     ) {
         let sender = (peer.system, peer.component);
-        let repeat = if confirmation > 0 { self.commands.repeat_of(now, sender, cmd, p) } else { None };
-        let result = match repeat {
-            Some(r) => {
-                self.counters.repeated_commands = self.counters.repeated_commands.saturating_add(1);
-                r
-            }
-            None => {
-                let r = self.run_command(now, cmd, p, v, out);
-                self.commands.remember(now, sender, cmd, p, r);
-                r
-            }
+        let result = if confirmation > 0 && self.commands.is_retry(now, sender, cmd, p) {
+            self.counters.repeated_commands = self.counters.repeated_commands.saturating_add(1);
+            MavResult::MAV_RESULT_ACCEPTED
+        } else {
+            let r = self.run_command(now, cmd, p, v, out);
+            self.commands.remember(now, sender, cmd, p, r);
+            r
         };
         out(&MavMessage::COMMAND_ACK(COMMAND_ACK_DATA {
             command: cmd,
@@ -519,7 +515,7 @@ impl Endpoint {
             },
             MavCmd::MAV_CMD_REQUEST_MESSAGE => match self.message(p[0] as u32, now, v) {
                 Some(m) => {
-                    self.emit_message(m, p[0] as u32, v, out);
+                    self.emit_message(m, p[0] as u32, out);
                     R::MAV_RESULT_ACCEPTED
                 }
                 // A stream that exists but has nothing to say yet (no state estimate).
@@ -632,7 +628,7 @@ impl Endpoint {
     fn message(&self, id: u32, now: TimeUs, v: &Vehicle) -> Option<MavMessage> {
         Some(match id {
             HEARTBEAT_DATA::ID => telemetry::heartbeat(v),
-            SYS_STATUS_DATA::ID => telemetry::sys_status(v, 0),
+            SYS_STATUS_DATA::ID => telemetry::sys_status(v),
             EXTENDED_SYS_STATE_DATA::ID => telemetry::extended_sys_state(v),
             CURRENT_MODE_DATA::ID => {
                 let mode = v.stack().mode();
@@ -674,7 +670,7 @@ impl Endpoint {
         })
     }
 
-    fn emit_message(&mut self, m: MavMessage, id: u32, _v: &Vehicle, out: Out<'_>) {
+    fn emit_message(&mut self, m: MavMessage, id: u32, out: Out<'_>) {
         if id == AVAILABLE_MODES_DATA::ID {
             for i in 0..4 {
                 out(&self.available_mode(i));

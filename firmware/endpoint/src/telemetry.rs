@@ -53,7 +53,7 @@ pub fn heartbeat(v: &Vehicle) -> MavMessage {
 }
 
 /// SYS_STATUS: the sensors present and healthy; no battery model (its fields say unknown).
-pub fn sys_status(v: &Vehicle, rx_errors: u16) -> MavMessage {
+pub fn sys_status(v: &Vehicle) -> MavMessage {
     use MavSysStatusSensor as S;
     let present = S::MAV_SYS_STATUS_SENSOR_3D_GYRO
         | S::MAV_SYS_STATUS_SENSOR_3D_ACCEL
@@ -78,7 +78,6 @@ pub fn sys_status(v: &Vehicle, rx_errors: u16) -> MavMessage {
         voltage_battery: u16::MAX,
         current_battery: -1,
         drop_rate_comm: 0,
-        errors_comm: rx_errors,
         battery_remaining: -1,
         ..Default::default()
     })

@@ -7,8 +7,7 @@
 
 use cyb_core::scheduler::{FlightStack, StackError};
 use cyb_core::time::TimeUs;
-use cyb_core::trajectory::PiecewisePolynomial;
-use cyb_core::trajectory::feasibility::{FeasibilityLimits, Infeasible, check};
+use cyb_core::trajectory::feasibility::FeasibilityLimits;
 use cyb_core::types::RotorCommands;
 use cyb_core::vehicle::VehicleParams;
 use cyb_params::{Conflict, ParamId, ParamTable};
@@ -35,7 +34,6 @@ fn conflict_field(c: &Conflict) -> &'static str {
 
 /// The flight stack and its parameters (module docs).
 pub struct Vehicle {
-    params_vehicle: VehicleParams,
     stack: FlightStack,
     params: ParamTable,
     applied_version: u32,
@@ -50,7 +48,7 @@ impl Vehicle {
         // always builds.
         let config = snap.stack_config().map_err(|e| StackError::Refused(conflict_field(&e)))?;
         let stack = FlightStack::new(vehicle, config, snap.selection())?;
-        Ok(Self { params_vehicle: vehicle, stack, applied_version: snap.version(), params })
+        Ok(Self { stack, applied_version: snap.version(), params })
     }
 
     /// Applies the parameter table if it changed since the last tick, then runs the stack.
@@ -101,11 +99,6 @@ impl Vehicle {
             rate_fraction: snap.get(ParamId::TrjRateFrac),
             ..FeasibilityLimits::default()
         }
-    }
-
-    /// Checks `trajectory` against this vehicle's limits.
-    pub fn check_feasible(&self, trajectory: &PiecewisePolynomial) -> Result<(), Infeasible> {
-        check(trajectory, &self.params_vehicle, &self.feasibility_limits())
     }
 
     /// The flight stack.

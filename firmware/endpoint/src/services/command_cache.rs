@@ -19,7 +19,6 @@ struct Entry {
     sender: (u8, u8),
     command: MavCmd,
     params: [u32; 7],
-    result: MavResult,
     at: TimeUs,
 }
 
@@ -35,21 +34,15 @@ fn key(params: &[f32; 7]) -> [u32; 7] {
 }
 
 impl CommandCache {
-    /// The result a repeat of this command got, if it is one.
-    pub fn repeat_of(
-        &self,
-        now: TimeUs,
-        sender: (u8, u8),
-        command: MavCmd,
-        params: &[f32; 7],
-    ) -> Option<MavResult> {
+    /// True when this is a retry of the sender's last command, which was accepted (only accepted
+    /// commands are remembered, so the first ACK was ACCEPTED).
+    pub fn is_retry(&self, now: TimeUs, sender: (u8, u8), command: MavCmd, params: &[f32; 7]) -> bool {
         let k = key(params);
-        self.entries.iter().flatten().find_map(|e| {
-            (e.sender == sender
+        self.entries.iter().flatten().any(|e| {
+            e.sender == sender
                 && e.command == command
                 && e.params == k
-                && now.0.saturating_sub(e.at.0) <= REPEAT_WINDOW_US)
-                .then_some(e.result)
+                && now.0.saturating_sub(e.at.0) <= REPEAT_WINDOW_US
         })
     }
 
@@ -78,7 +71,7 @@ impl CommandCache {
         if result != MavResult::MAV_RESULT_ACCEPTED || query {
             return;
         }
-        self.entries[self.next] = Some(Entry { sender, command, params: key(params), result, at: now });
+        self.entries[self.next] = Some(Entry { sender, command, params: key(params), at: now });
         self.next = (self.next + 1) % SLOTS;
     }
 }
@@ -93,12 +86,12 @@ mod tests {
         let p = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let cmd = MavCmd::MAV_CMD_COMPONENT_ARM_DISARM;
         c.remember(TimeUs(0), (255, 190), cmd, &p, MavResult::MAV_RESULT_ACCEPTED);
-        assert_eq!(c.repeat_of(TimeUs(1_000_000), (255, 190), cmd, &p), Some(MavResult::MAV_RESULT_ACCEPTED));
-        assert_eq!(c.repeat_of(TimeUs(1_000_000), (255, 191), cmd, &p), None, "another sender");
+        assert!(c.is_retry(TimeUs(1_000_000), (255, 190), cmd, &p));
+        assert!(!c.is_retry(TimeUs(1_000_000), (255, 191), cmd, &p), "another sender");
         let mut q = p;
         q[0] = 0.0;
-        assert_eq!(c.repeat_of(TimeUs(1_000_000), (255, 190), cmd, &q), None, "other parameters");
-        assert_eq!(c.repeat_of(TimeUs(REPEAT_WINDOW_US + 1), (255, 190), cmd, &p), None, "too late");
+        assert!(!c.is_retry(TimeUs(1_000_000), (255, 190), cmd, &q), "other parameters");
+        assert!(!c.is_retry(TimeUs(REPEAT_WINDOW_US + 1), (255, 190), cmd, &p), "too late");
     }
 
     #[test]
@@ -107,7 +100,7 @@ mod tests {
         let p = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let arm = MavCmd::MAV_CMD_COMPONENT_ARM_DISARM;
         c.remember(TimeUs(0), (255, 190), arm, &p, MavResult::MAV_RESULT_DENIED);
-        assert_eq!(c.repeat_of(TimeUs(1), (255, 190), arm, &p), None, "a refusal is evaluated again");
+        assert!(!c.is_retry(TimeUs(1), (255, 190), arm, &p), "a refusal is evaluated again");
         c.remember(
             TimeUs(0),
             (255, 190),
@@ -115,9 +108,9 @@ mod tests {
             &p,
             MavResult::MAV_RESULT_ACCEPTED,
         );
-        assert_eq!(c.repeat_of(TimeUs(1), (255, 190), MavCmd::MAV_CMD_REQUEST_MESSAGE, &p), None);
+        assert!(!c.is_retry(TimeUs(1), (255, 190), MavCmd::MAV_CMD_REQUEST_MESSAGE, &p));
         c.remember(TimeUs(0), (255, 190), arm, &p, MavResult::MAV_RESULT_ACCEPTED);
         c.remember(TimeUs(1), (255, 190), MavCmd::MAV_CMD_NAV_LAND, &p, MavResult::MAV_RESULT_ACCEPTED);
-        assert_eq!(c.repeat_of(TimeUs(2), (255, 190), arm, &p), None, "not the sender's last command");
+        assert!(!c.is_retry(TimeUs(2), (255, 190), arm, &p), "not the sender's last command");
     }
 }

@@ -72,11 +72,6 @@ impl StatusTexts {
         }
         let _ = self.queue.push_back((severity, t));
     }
-    /// The next text to send, whole.
-    pub fn pop(&mut self) -> Option<(MavSeverity, Text)> {
-        self.queue.pop_front()
-    }
-
     /// The next chunk to send (module docs).
     pub fn next_chunk(&mut self) -> Option<Chunk> {
         if self.current.is_none() {
@@ -152,6 +147,7 @@ mod tests {
             q.push(MavSeverity::MAV_SEVERITY_INFO, text(format_args!("{i}")));
         }
         assert_eq!(q.dropped(), 4);
-        assert_eq!(q.pop().unwrap().1.as_str(), "4");
+        let oldest_kept = q.next_chunk().unwrap();
+        assert_eq!(&oldest_kept.text[..2], b"4\0");
     }
 }

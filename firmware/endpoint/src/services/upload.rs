@@ -249,7 +249,7 @@ impl UploadReceiver {
                     && id == m.trajectory_id
                     && count == m.segment_count
                     && crc32 == m.crc32
-                    && self.replays(result, now, at) =>
+                    && Self::replays(self.config, result, now, at) =>
             {
                 return out(Self::ack(from, id, result, failed_segment, received_crc));
             }
@@ -379,7 +379,7 @@ impl UploadReceiver {
                 if *f == from
                     && *id == m.trajectory_id
                     && m.seq.checked_add(1) == Some(*count)
-                    && Self::replays_for(self.config, *result, now, *at) =>
+                    && Self::replays(self.config, *result, now, *at) =>
             {
                 // The final segment again: our ACK was lost.
                 out(Self::ack(from, *id, *result, *failed_segment, *received_crc))
@@ -404,11 +404,7 @@ impl UploadReceiver {
     /// Whether a finished upload's ACK is sent again for a repeat of its BEGIN or last segment:
     /// an acceptance always (the sender missed it), any other result only within two item
     /// timeouts of it; later, the same upload is a new attempt (the limits may have changed).
-    fn replays(&self, result: CybTrajectoryResult, now: TimeUs, at: TimeUs) -> bool {
-        Self::replays_for(self.config, result, now, at)
-    }
-
-    fn replays_for(config: UploadConfig, result: CybTrajectoryResult, now: TimeUs, at: TimeUs) -> bool {
+    fn replays(config: UploadConfig, result: CybTrajectoryResult, now: TimeUs, at: TimeUs) -> bool {
         result == CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED
             || now.0.saturating_sub(at.0) <= 2 * config.item_timeout_us
     }
