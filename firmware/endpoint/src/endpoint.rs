@@ -610,6 +610,8 @@ impl Endpoint {
         }
         match v.apply_params() {
             Applied::Refused(what) => {
+                // Said here, with the command's context, not again by the next poll.
+                let _ = v.take_refusal();
                 self.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("select refused: {what}"));
                 MavResult::MAV_RESULT_FAILED
             }
@@ -684,6 +686,9 @@ impl Endpoint {
     /// notices of automatic decisions (mode changes, controller fallbacks).
     pub fn poll(&mut self, now: TimeUs, v: &mut Vehicle, out: Out<'_>) {
         self.check_upload(now, v, out);
+        if let Some(what) = v.take_refusal() {
+            self.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("parameters not applied: {what} refused"));
+        }
         let v: &Vehicle = v;
         self.observe(now, v);
         if let Some(id) = self.param_list.poll(now) {

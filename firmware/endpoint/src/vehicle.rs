@@ -37,6 +37,8 @@ pub struct Vehicle {
     stack: FlightStack,
     params: ParamTable,
     applied_version: u32,
+    /// What the last application refused, until the endpoint says it.
+    unreported: Option<&'static str>,
 }
 
 impl Vehicle {
@@ -48,7 +50,7 @@ impl Vehicle {
         // always builds.
         let config = snap.stack_config().map_err(|e| StackError::Refused(conflict_field(&e)))?;
         let stack = FlightStack::new(vehicle, config, snap.selection())?;
-        Ok(Self { stack, applied_version: snap.version(), params })
+        Ok(Self { stack, applied_version: snap.version(), params, unreported: None })
     }
 
     /// Applies the parameter table if it changed since the last tick, then runs the stack.
@@ -59,8 +61,23 @@ impl Vehicle {
 
     /// Applies the table now if its version is new (module docs). The selection is switched first,
     /// then the tuning; a refusal of either leaves the stack as it was (the table refuses values the
-    /// core's validators or this build would refuse, so that is a defect, reported, not a path).
+    /// core's validators or this build would refuse, so that is a defect, reported, not a path). A
+    /// refusal is kept for [`Vehicle::take_refusal`], so whoever ticks the vehicle, the endpoint
+    /// says it.
     pub fn apply_params(&mut self) -> Applied {
+        let applied = self.apply_new_version();
+        if let Applied::Refused(what) = applied {
+            self.unreported = Some(what);
+        }
+        applied
+    }
+
+    /// The last refusal not yet reported, once.
+    pub fn take_refusal(&mut self) -> Option<&'static str> {
+        self.unreported.take()
+    }
+
+    fn apply_new_version(&mut self) -> Applied {
         let snap = self.params.snapshot();
         if snap.version() == self.applied_version {
             return Applied::Unchanged;

@@ -14,7 +14,7 @@ use crate::PositionSource;
 use crate::sensor_feed::{SensorFeed, feed_truth};
 use cyb_core::variants::EstimatorKind;
 use cyb_core::vehicle::VehicleParams;
-use cyb_endpoint::{Applied, Endpoint, EndpointConfig, Vehicle};
+use cyb_endpoint::{Endpoint, EndpointConfig, Vehicle};
 use cyb_params::{ParamId, ParamTable};
 use cyb_protocol::dialect::MavSeverity;
 use cyb_protocol::framing::Encoder;
@@ -146,13 +146,7 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
                 let truth = sim.truth();
                 feed_truth(&sim, vehicle.stack_mut(), &truth);
             }
-            let (commands, applied) = vehicle.tick(now);
-            if let Applied::Refused(what) = applied {
-                endpoint.say(
-                    MavSeverity::MAV_SEVERITY_ERROR,
-                    format_args!("parameters not applied: {what} refused"),
-                );
-            }
+            let (commands, _) = vehicle.tick(now);
             sim.step(&commands);
             endpoint.poll(now, &mut vehicle, &mut |out| {
                 let frame = encoder.encode(out);
@@ -182,10 +176,7 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
                 match vehicle.params().save(file) {
                     Ok(_) => autosave.saved(version),
                     Err(e) => {
-                        endpoint.say(
-                            cyb_protocol::dialect::MavSeverity::MAV_SEVERITY_ERROR,
-                            format_args!("param save: {e}"),
-                        );
+                        endpoint.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("param save: {e}"));
                         autosave.saved(version);
                     }
                 }
