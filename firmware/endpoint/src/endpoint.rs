@@ -57,7 +57,7 @@ pub struct EndpointConfig {
 
 impl Default for EndpointConfig {
     fn default() -> Self {
-        Self { system_id: 1, component_id: 1, param_list_interval_us: 1000, upload: UploadConfig::default() }
+        Self { system_id: 1, component_id: 1, param_list_interval_us: 250, upload: UploadConfig::default() }
     }
 }
 
@@ -691,7 +691,7 @@ impl Endpoint {
         }
         let v: &Vehicle = v;
         self.observe(now, v);
-        if let Some(id) = self.param_list.poll(now) {
+        while let Some(id) = self.param_list.poll(now) {
             out(&MavMessage::PARAM_VALUE(value_of(v.params(), id)));
         }
         let mut events = heapless::Vec::<UploadEvent, 2>::new();
