@@ -14,6 +14,9 @@
 //!   so a write cut at any byte leaves the previous table loadable.
 //! - With the `std` feature, [`export`] writes the JSON metadata for the ground station and the
 //!   Markdown page `docs/params.md` (`cargo run -p cyb-params --bin cyb-params-doc`).
+//! - With the `std` feature, [`file`](mod@file) renders and parses the ground station's TOML
+//!   parameter files, refuses a bad file with every problem's line, checks a file against the
+//!   vehicle's values, and diffs it against them.
 //!
 //! Defaults come from the core's own constructors for a given vehicle ([`ParamTable::new`]), so they
 //! cannot drift from what the core flies without the table.
@@ -46,6 +49,8 @@ mod consistency;
 mod core_defaults;
 #[cfg(feature = "std")]
 pub mod export;
+#[cfg(feature = "std")]
+pub mod file;
 pub mod meta;
 mod param_id;
 mod param_table;
