@@ -126,8 +126,9 @@ pub fn plan_flight(mission: &Mission, options: &FlightPlanOptions) -> Result<Fli
 
     let start = mission.start_m;
     let end = mission.waypoints.last().map_or(start, |w| w.position_m);
-    let yaw = unwrapped(&mission.resolved_yaw_rad());
-    let end_yaw = yaw.last().copied().unwrap_or(0.0);
+    let mission_points = mission_points(mission);
+    // The last point is the last waypoint's (yaw 0 without waypoints, which `validate` refuses).
+    let end_yaw = mission_points.last().map_or(0.0, |p| p.yaw_rad);
     let ground_below = |p: [f64; 3]| [p[0], p[1], options.ground_z_m];
 
     let takeoff_s = options
@@ -141,14 +142,6 @@ pub fn plan_flight(mission: &Mission, options: &FlightPlanOptions) -> Result<Fli
         TimedPoint { t_s: takeoff_s, position_m: start, yaw_rad: 0.0 },
     ])?;
     push_hold(&mut segments, start, 0.0, options.start_hover_s);
-    let mission_points: Vec<TimedPoint> =
-        std::iter::once(TimedPoint { t_s: 0.0, position_m: start, yaw_rad: 0.0 })
-            .chain(mission.waypoints.iter().zip(&yaw).map(|(w, &yaw_rad)| TimedPoint {
-                t_s: w.time_s,
-                position_m: w.position_m,
-                yaw_rad,
-            }))
-            .collect();
     let first_mission_segment = segments.len();
     segments.extend(rest_to_rest_segments(&mission_points)?);
     let mission_segments = first_mission_segment..segments.len();
@@ -171,6 +164,21 @@ pub fn plan_flight(mission: &Mission, options: &FlightPlanOptions) -> Result<Fli
         landing_end_s,
         mission_segments,
     })
+}
+
+/// The mission's own timed points on the mission clock: the start at `t = 0` with yaw 0, then each
+/// waypoint at its arrival time with its resolved yaw ([`Mission::resolved_yaw_rad`]) unwrapped so that
+/// consecutive targets differ by at most π. The mission phase of [`plan_flight`] and the upload's
+/// [`mission_segments`](crate::upload::mission_segments) are both planned through these points.
+pub(crate) fn mission_points(mission: &Mission) -> Vec<TimedPoint> {
+    let yaw = unwrapped(&mission.resolved_yaw_rad());
+    std::iter::once(TimedPoint { t_s: 0.0, position_m: mission.start_m, yaw_rad: 0.0 })
+        .chain(mission.waypoints.iter().zip(&yaw).map(|(w, &yaw_rad)| TimedPoint {
+            t_s: w.time_s,
+            position_m: w.position_m,
+            yaw_rad,
+        }))
+        .collect()
 }
 
 /// Appends a constant segment unless `duration_s` is zero.

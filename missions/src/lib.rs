@@ -6,6 +6,8 @@
 //! - [`plan`]: the minimum-snap planner, timed points → degree-7 piecewise polynomial.
 //! - [`flight_plan`]: takeoff, hover, mission, hover and landing as one core trajectory.
 //! - [`reference_set`]: the attribution of the 25 upstream missions kept in `reference/`.
+//! - [`upload`]: a trajectory for upload: polynomial files, a mission's segments, placement, the
+//!   vehicle's checks run locally, and a summary.
 
 pub mod error;
 pub mod flight_plan;
@@ -13,6 +15,7 @@ pub mod format;
 pub mod mission;
 pub mod plan;
 pub mod reference_set;
+pub mod upload;
 
 pub use error::MissionError;
 pub use flight_plan::{FlightPlan, FlightPlanOptions, plan_flight};

@@ -181,6 +181,10 @@ impl Checker {
     }
 }
 
+/// Longest trajectory an upload may carry [s]: a segment that takes the total past it is invalid.
+/// It bounds the feasibility check: 600 s at 10 ms is 60 000 samples.
+pub const MAX_UPLOAD_DURATION_S: f32 = 600.0;
+
 /// Largest jumps between consecutive segments that still count as joined: position [m], velocity
 /// [m/s], acceleration [m/s²], yaw [rad] (f32 rounding of long segments stays well inside).
 pub const JOINT_TOLERANCE: [f32; 4] = [0.01, 0.05, 0.5, 0.01];

@@ -142,9 +142,9 @@ pub struct UploadReceiver {
 /// Sentinel for "no failed segment".
 pub const NO_SEGMENT: u16 = u16::MAX;
 
-/// Longest trajectory accepted [s]: a segment that takes the total past it is INVALID. It bounds
-/// the feasibility check: 600 s at 10 ms is 60 000 samples, 0.3 s at 200 samples per 1 kHz poll.
-pub const MAX_TRAJECTORY_DURATION_S: f32 = 600.0;
+/// Longest trajectory accepted [s]: a segment that takes the total past it is INVALID. At 200
+/// samples per 1 kHz poll its feasibility check takes 0.3 s.
+pub const MAX_TRAJECTORY_DURATION_S: f32 = cyb_core::trajectory::feasibility::MAX_UPLOAD_DURATION_S;
 
 impl UploadReceiver {
     /// An idle receiver.
