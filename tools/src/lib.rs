@@ -1,6 +1,7 @@
 //! Shared pieces of the developer tools: finding the reference missions and reading the paper's
 //! per-flight metrics.
 
+pub mod lossy;
 pub mod paper;
 
 use std::path::{Path, PathBuf};
