@@ -45,7 +45,7 @@ step "INDI: rate step and robustness against PID under plant errors (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-rate-step -- --check
 cargo run --quiet --release -p cyb-tools --bin cyb-robust -- --check
 
-step "MAVLink interop: pymavlink against the real cyb-sitl run (UDP, TCP, pseudo-terminal)"
+step "MAVLink interop and the cyb CLI end to end: against the real cyb-sitl run (UDP, TCP, pseudo-terminal, lossy proxy)"
 # A venv of our own under target/, so nothing is installed system-wide; pymavlink's own mavgen
 # generates its bindings of our dialect (an implementation independent of ours).
 venv=target/py-venv
@@ -61,8 +61,11 @@ fi
 dialects=$("$venv/bin/python" -c 'import os, pymavlink; print(os.path.dirname(pymavlink.__file__))')/dialects/v20
 "$venv/bin/python" -m pymavlink.tools.mavgen --lang=Python3 --wire-protocol=2.0 \
     --output="$dialects/cybflight.py" protocol/mavlink/cybflight.xml >/dev/null
-cargo build --quiet --release -p cyb-sitl -p cyb-params --features cyb-params/std
+cargo build --quiet --release -p cyb-sitl -p cyb-params -p cyb-gcs -p cyb-tools --features cyb-params/std
 (cd tools/interop && "../../$venv/bin/python" -m pytest -q -s -p no:cacheprovider)
+
+step "ground station link benchmark (release): parameter download and 60-segment upload, against pymavlink"
+cargo run --quiet --release -p cyb-tools --bin cyb-bench-link -- --runs 10 --python "$venv/bin/python"
 
 step "SITL real-time factor (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-bench-rtf -- --runs 3

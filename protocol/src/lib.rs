@@ -22,6 +22,13 @@ pub use generated::cybflight as dialect;
 pub use generated::cybflight::MavMessage;
 pub use mavlink_core::{MavHeader, MavlinkVersion, Message, MessageData};
 
+/// The path the generated serde attributes name for field defaults (`crate::utils::RustDefault`).
+#[cfg(feature = "serde")]
+#[doc(hidden)]
+pub mod utils {
+    pub use mavlink_core::utils::RustDefault;
+}
+
 pub mod framing;
 pub mod ned;
 pub mod trajectory_wire;

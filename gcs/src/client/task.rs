@@ -1,0 +1,180 @@
+//! The client task: the one owner of the link.
+//!
+//! While no vehicle has been found, any traffic on the link makes it ask (REQUEST_MESSAGE,
+//! broadcast) for a heartbeat, so connecting takes a round trip rather than up to a second.
+//!
+//! Each turn of its loop it does whichever comes first: bytes from the transport (decoded, counted
+//! and handed to the subscribers), a request from the API (send a frame, add a subscriber, stop),
+//! our heartbeat (1 Hz, so the vehicle can tell that a ground station is there), or the
+//! one-second tick that closes the rate window. The [`LinkState`] is published at most every 20 ms
+//! while frames arrive, at once when the target or its heartbeat changes, and on every tick.
+
+use super::link_stats::{Heartbeat, LinkCounter, LinkState, Target, is_vehicle};
+use super::subscription::{Incoming, Subscriber};
+use crate::link::Transport;
+use cyb_protocol::MessageData;
+use cyb_protocol::dialect::{
+    COMMAND_LONG_DATA, HEARTBEAT_DATA, MavAutopilot, MavCmd, MavModeFlag, MavState, MavType,
+};
+use cyb_protocol::framing::{Encoder, Receiver};
+use cyb_protocol::{MavHeader, MavMessage};
+use std::time::{Duration, Instant};
+use tokio::sync::{mpsc, oneshot, watch};
+
+/// The counts are published at most this often while frames arrive (and on every tick).
+const PUBLISH_INTERVAL: Duration = Duration::from_millis(20);
+
+/// How often a heartbeat is asked for while no vehicle has been found.
+const ASK_INTERVAL: Duration = Duration::from_millis(200);
+
+/// What the API asks of the task.
+pub(crate) enum Request {
+    /// Send this message, addressed by the caller.
+    Send(Box<MavMessage>, oneshot::Sender<bool>),
+    /// Add a subscriber.
+    Subscribe(Subscriber),
+}
+
+/// The task's fixed settings.
+pub(crate) struct TaskConfig {
+    pub want_system: Option<u8>,
+    pub encoder: Encoder,
+    pub send_heartbeat: bool,
+}
+
+pub(crate) async fn run(
+    mut transport: Transport,
+    mut config: TaskConfig,
+    mut requests: mpsc::Receiver<Request>,
+    state_tx: watch::Sender<LinkState>,
+) {
+    let mut rx = Receiver::new();
+    let mut state = LinkState::default();
+    let mut counter = LinkCounter::default();
+    let mut subscribers: Vec<Subscriber> = Vec::new();
+    let mut buf = vec![0u8; 4096];
+    let mut heartbeat = tokio::time::interval(Duration::from_secs(1));
+    let start = Instant::now();
+    let mut second =
+        tokio::time::interval_at((start + Duration::from_secs(1)).into(), Duration::from_secs(1));
+    let mut last_publish = start;
+    let mut second_start = start;
+    let stream = transport.is_stream();
+    let mut last_ask: Option<Instant> = None;
+    loop {
+        tokio::select! {
+            got = transport.recv(&mut buf) => {
+                let n = match got {
+                    Ok(0) if stream => { state.closed = Some("the peer closed the link".into()); break; }
+                    Ok(n) => n,
+                    Err(e) => { state.closed = Some(e.to_string()); break; }
+                };
+                counter.bytes(n);
+                let mut changed = false;
+                let now = Instant::now();
+                rx.feed(&buf[..n], |header, message| {
+                    changed |= on_message(&config, &mut state, &mut counter, header, &message, now);
+                    if state.target.is_some_and(|t| u32::from(t.system) == header.system_id) {
+                        let m = Incoming { header, message, at: now };
+                        subscribers.retain(|s| s.offer(&m));
+                    }
+                });
+                state.parse_errors = rx.counters().parse_errors;
+                if state.target.is_none() && last_ask.is_none_or(|t: Instant| now.duration_since(t) >= ASK_INTERVAL) {
+                    // Someone speaks but no heartbeat yet: ask for one instead of waiting up to 1 s.
+                    last_ask = Some(now);
+                    let ask = MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+                        command: MavCmd::MAV_CMD_REQUEST_MESSAGE,
+                        param1: HEARTBEAT_DATA::ID as f32,
+                        target_system: config.want_system.unwrap_or(0),
+                        target_component: 0,
+                        ..Default::default()
+                    });
+                    send(&mut transport, &mut config.encoder, &ask, &mut state).await;
+                }
+                if changed || now.duration_since(last_publish) >= PUBLISH_INTERVAL {
+                    last_publish = now;
+                    state_tx.send_replace(state.clone());
+                }
+            }
+            request = requests.recv() => match request {
+                Some(Request::Send(message, done)) => {
+                    let ok = send(&mut transport, &mut config.encoder, &message, &mut state).await;
+                    let _ = done.send(ok);
+                }
+                Some(Request::Subscribe(s)) => subscribers.push(s),
+                None => break,
+            },
+            _ = heartbeat.tick(), if config.send_heartbeat => {
+                let hb = MavMessage::HEARTBEAT(HEARTBEAT_DATA {
+                    custom_mode: 0,
+                    mavtype: MavType::MAV_TYPE_GCS,
+                    autopilot: MavAutopilot::MAV_AUTOPILOT_INVALID,
+                    base_mode: MavModeFlag::empty(),
+                    system_status: MavState::MAV_STATE_ACTIVE,
+                    mavlink_version: 3,
+                });
+                send(&mut transport, &mut config.encoder, &hb, &mut state).await;
+            }
+            _ = second.tick() => {
+                let now = Instant::now();
+                counter.tick_second(&mut state, now - second_start);
+                second_start = now;
+                state_tx.send_replace(state.clone());
+            }
+        }
+    }
+    state_tx.send_replace(state);
+}
+
+async fn send(
+    transport: &mut Transport,
+    encoder: &mut Encoder,
+    message: &MavMessage,
+    state: &mut LinkState,
+) -> bool {
+    let frame = encoder.encode(message);
+    match transport.send(frame.raw_bytes()).await {
+        Ok(true) => true,
+        Ok(false) | Err(_) => {
+            state.unsent += 1;
+            false
+        }
+    }
+}
+
+/// Updates the state for one decoded message; true when the target or its heartbeat changed.
+fn on_message(
+    config: &TaskConfig,
+    state: &mut LinkState,
+    counter: &mut LinkCounter,
+    header: MavHeader,
+    message: &MavMessage,
+    now: Instant,
+) -> bool {
+    if state.target.is_none()
+        && let MavMessage::HEARTBEAT(h) = message
+        && is_vehicle(h)
+        && let Ok(system) = u8::try_from(header.system_id)
+        && config.want_system.is_none_or(|s| s == system)
+    {
+        state.target = Some(Target { system, component: header.component_id });
+        state.counting_since = Some(now);
+        state.other_systems.remove(&header.system_id);
+    }
+    let other_vehicle = matches!(message, MavMessage::HEARTBEAT(h) if is_vehicle(h));
+    let Some(target) = state.target.filter(|t| u32::from(t.system) == header.system_id) else {
+        if other_vehicle {
+            state.other_systems.insert(header.system_id);
+        }
+        return false;
+    };
+    counter.frame(state, header.component_id, header.sequence);
+    match message {
+        MavMessage::HEARTBEAT(h) if header.component_id == target.component => {
+            state.heartbeat = Some(Heartbeat { at: now, data: h.clone() });
+            true
+        }
+        _ => false,
+    }
+}
