@@ -15,6 +15,7 @@ use cyb_core::estimation::eskf::{
 };
 use cyb_core::scheduler::{Selection, StackConfig};
 use cyb_core::supervisor::SupervisorConfig;
+use cyb_core::trajectory::feasibility::FeasibilityLimits;
 use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
 use nalgebra::Vector3;
 
@@ -222,6 +223,17 @@ impl ParamSnapshot {
     /// What the link failsafe does (`FS_LINK_ACTION`).
     pub fn link_loss_action(&self) -> LinkLossAction {
         self.choice(P::FsLinkAction, &LinkLossAction::ALL, LinkLossAction::Land)
+    }
+
+    /// The limits an uploaded trajectory is checked against (`TRJ_*`; the tilt is stored in
+    /// degrees), the rest as the core's defaults.
+    pub fn feasibility_limits(&self) -> FeasibilityLimits {
+        FeasibilityLimits {
+            thrust_fraction: self.get(P::TrjThrustFrac),
+            max_tilt_rad: self.get(P::TrjMaxTilt).to_radians(),
+            rate_fraction: self.get(P::TrjRateFrac),
+            ..FeasibilityLimits::default()
+        }
     }
 }
 

@@ -3,6 +3,8 @@
 //! - [`dialect`]: the bindings of `mavlink/cybflight.xml` (the `common` set plus our messages, ids
 //!   51000–51099), generated at build time by rust-mavlink's `mavlink-bindgen`. No codec is written
 //!   by hand: framing, CRCs and payload layouts are the library's.
+//! - [`conventions`]: encodings both sides must read alike (parameter names, the force-disarm
+//!   number).
 //! - [`framing`]: a sans-IO receive buffer (bytes in, messages out) and the encoder, for the firmware
 //!   and the ground station alike.
 //! - [`ned`]: the one place where the core's ENU/FLU meets MAVLink's NED/FRD.
@@ -29,6 +31,7 @@ pub mod utils {
     pub use mavlink_core::utils::RustDefault;
 }
 
+pub mod conventions;
 pub mod framing;
 pub mod ned;
 pub mod trajectory_wire;

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from cli import ROOT, cyb, status, wait_status
-from conftest import Sitl, free_udp_port
+from conftest import Sitl, free_tcp_port, free_udp_port
 
 SLOW_MISSION = ROOT / "missions" / "data" / "indoor_circle_slow.toml"
 
@@ -191,9 +191,24 @@ def test_sysid_picks_one_of_two_vehicles_on_one_link():
             s = cyb(link, "--sysid", str(n), "status", "--json", check=0).json()
             assert s["system_id"] == n, s
         r = cyb(link, "--sysid", "3", "status", "--timeout", "1.5", check=3)
-        assert "not --sysid 3" in r.err and "1" in r.err and "2" in r.err, r
+        assert "heard system(s) 1, 2, but not --sysid 3" in r.err, r
         r = cyb(link, "status", "--timeout", "3", check=0)
         assert "several" in r.err and "--sysid" in r.err, r
     finally:
         for s in sitls:
             s.stop()
+
+
+def test_tcp_links_both_ways():
+    port = free_tcp_port()
+    sitl = Sitl("--link", f"tcpin:127.0.0.1:{port}")
+    try:
+        sitl.wait_line("cyb-sitl: vehicle")
+        s = wait_status(f"tcpout:127.0.0.1:{port}", lambda s: s["system_status"] == "standby", 20, "ready")
+        assert s["link"]["link"] == f"tcpout:127.0.0.1:{port}" and s["link"]["received"] > 0, s
+        ctrl = cyb(f"tcpout:127.0.0.1:{port}", "ctrl", "list", "--json", check=0).json()
+        assert ctrl["inner"]["selected"] == "indi" and "pid" in ctrl["inner"]["compiled"], ctrl
+    finally:
+        sitl.stop()
+    r = cyb(f"tcpout:127.0.0.1:{port}", "status", check=3)
+    assert f"tcpout:127.0.0.1:{port}" in r.err and "refused" in r.err.lower(), r

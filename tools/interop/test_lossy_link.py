@@ -59,6 +59,6 @@ def test_parameter_download_and_upload_through_a_lossy_link_match_the_clean_link
     assert b["result"] == "ACCEPTED" and b["vehicle_crc32"] == b["crc32"] == a["crc32"], b
     assert b["resends"] > 0, b
     s = status(clean)["trajectory"]
-    assert (s["state"], s["crc32"], s["segment_count"]) == ("loaded", a["crc32"], 60), s
+    assert (s["state"], s["id"], s["crc32"], s["segment_count"]) == ("loaded", b["id"], a["crc32"], 60), s
     link = status(lossy)["link"]
     assert 5 < link["loss_pct"] < 40, link

@@ -9,7 +9,7 @@
 
 use crate::modes;
 use crate::services::command_cache::CommandCache;
-use crate::services::params::{ParamList, name_of, value_of};
+use crate::services::params::{ParamList, value_of};
 use crate::services::status_text::{StatusTexts, text};
 use crate::services::streams::{IntervalRefused, Streams};
 use crate::services::upload::{NO_SEGMENT, Peer, UploadConfig, UploadEvent, UploadReceiver};
@@ -20,11 +20,9 @@ use cyb_core::time::TimeUs;
 use cyb_core::trajectory::feasibility::first_discontinuity;
 use cyb_core::variants::{InnerKind, OuterKind};
 use cyb_params::{ParamId, SetRefused};
+use cyb_protocol::conventions::{FORCE_DISARM_MAGIC, param_name};
 use cyb_protocol::dialect::*;
 use cyb_protocol::{MavHeader, MavMessage, Message, MessageData};
-
-/// The force-disarm magic number of MAV_CMD_COMPONENT_ARM_DISARM's param2.
-pub const FORCE_DISARM_MAGIC: f32 = 21196.0;
 
 /// Longest heartbeat interval a SET_MESSAGE_INTERVAL may ask for [µs].
 pub const HEARTBEAT_MAX_INTERVAL_US: f32 = 5e6;
@@ -175,17 +173,21 @@ impl Endpoint {
                 let id = if m.param_index >= 0 {
                     ParamId::from_index(m.param_index as usize)
                 } else {
-                    ParamId::from_name(name_of(&m.param_id))
+                    ParamId::from_name(param_name(&m.param_id))
                 };
                 match id {
                     Some(id) => out(&MavMessage::PARAM_VALUE(value_of(v.params(), id))),
                     None => self.say(
                         MavSeverity::MAV_SEVERITY_WARNING,
-                        format_args!("param read: no '{}' / index {}", name_of(&m.param_id), m.param_index),
+                        format_args!(
+                            "param read: no '{}' / index {}",
+                            param_name(&m.param_id),
+                            m.param_index
+                        ),
                     ),
                 }
             }
-            MavMessage::PARAM_SET(m) => self.param_set(name_of(&m.param_id), m.param_value, v, out),
+            MavMessage::PARAM_SET(m) => self.param_set(param_name(&m.param_id), m.param_value, v, out),
             MavMessage::COMMAND_LONG(m) => {
                 let p = [m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7];
                 self.command_with_ack(now, peer, m.command, &p, m.confirmation, v, out);

@@ -10,7 +10,7 @@ use cyb_core::time::TimeUs;
 use cyb_core::trajectory::feasibility::FeasibilityLimits;
 use cyb_core::types::RotorCommands;
 use cyb_core::vehicle::VehicleParams;
-use cyb_params::{Conflict, ParamId, ParamTable};
+use cyb_params::{Conflict, ParamTable};
 
 /// What applying a new parameter version did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -109,13 +109,7 @@ impl Vehicle {
 
     /// The limits uploaded trajectories are checked against.
     pub fn feasibility_limits(&self) -> FeasibilityLimits {
-        let snap = self.params.snapshot();
-        FeasibilityLimits {
-            thrust_fraction: snap.get(ParamId::TrjThrustFrac),
-            max_tilt_rad: snap.get(ParamId::TrjMaxTilt).to_radians(),
-            rate_fraction: snap.get(ParamId::TrjRateFrac),
-            ..FeasibilityLimits::default()
-        }
+        self.params.snapshot().feasibility_limits()
     }
 
     /// The flight stack.

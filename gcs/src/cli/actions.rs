@@ -8,13 +8,12 @@ use super::session;
 use super::status::{Snapshot, gather};
 use crate::client::VehicleClient;
 use crate::client::commands::CommandReply;
+use cyb_protocol::conventions::FORCE_DISARM_MAGIC;
 use cyb_protocol::dialect::MavCmd;
 use serde_json::json;
 use std::io::{BufRead, IsTerminal, Write};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-/// The force-disarm magic number of `MAV_CMD_COMPONENT_ARM_DISARM` (param 2).
-const FORCE_DISARM: f32 = 21196.0;
 /// Longest `--wait` for a takeoff or a landing.
 const WAIT_PHASE: Duration = Duration::from_secs(60);
 /// Longest `fly --wait` (the longest trajectory is 600 s, plus the transfer to its start).
@@ -71,7 +70,7 @@ pub async fn arm(g: &Global, out: &Output) -> CliResult {
 /// `cyb disarm`.
 pub async fn disarm(g: &Global, out: &Output, force: bool) -> CliResult {
     let c = session::connect(g, out).await?;
-    let p2 = if force { FORCE_DISARM } else { 0.0 };
+    let p2 = if force { FORCE_DISARM_MAGIC } else { 0.0 };
     let r =
         command(&c, out, "disarm", MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, [0.0, p2, 0.0, 0.0, 0.0, 0.0, 0.0])
             .await?;
@@ -163,7 +162,7 @@ pub async fn kill(g: &Global, out: &Output, yes: bool) -> CliResult {
 
 /// Fails when the vehicle's heartbeat stopped.
 fn alive(s: &Snapshot) -> CliResult {
-    match s.link.heartbeat_age(std::time::Instant::now()) {
+    match s.link.heartbeat_age(Instant::now()) {
         Some(age) if age < HEARTBEAT_LOST => Ok(()),
         age => Err(CliError::link(format!(
             "lost the vehicle: no heartbeat for {:.1} s",
@@ -172,7 +171,14 @@ fn alive(s: &Snapshot) -> CliResult {
     }
 }
 
-/// Polls the snapshot until `done`, at most `limit`.
+/// Whether the snapshot's heartbeat came after `since` (the ACK): the vehicle changes mode before
+/// it acknowledges and sends a heartbeat on every change, so only a later heartbeat tells the new
+/// mode for sure.
+fn fresh(s: &Snapshot, since: Instant) -> bool {
+    s.link.heartbeat.as_ref().is_some_and(|h| h.at >= since)
+}
+
+/// Polls the snapshot until `done` (judged on a fresh heartbeat), at most `limit`.
 async fn wait_phase(
     c: &VehicleClient,
     out: &Output,
@@ -181,20 +187,23 @@ async fn wait_phase(
     limit: Duration,
 ) -> CliResult<Snapshot> {
     let spinner = out.spinner(what);
+    let since = Instant::now();
     let deadline = tokio::time::Instant::now() + limit;
-    // Let the mode change reach the heartbeat first.
-    tokio::time::sleep(Duration::from_millis(100)).await;
     loop {
         let s = gather(c, Duration::from_millis(400)).await?;
         alive(&s)?;
         spinner.set_message(format!("{what}: {}", s.phase()));
-        if done(&s) {
+        if fresh(&s, since) && done(&s) {
             spinner.finish_and_clear();
             return Ok(s);
         }
         if tokio::time::Instant::now() > deadline {
             spinner.finish_and_clear();
-            return Err(CliError::link(format!("{what}: still {} after {} s", s.phase(), limit.as_secs())));
+            return Err(CliError::refused(format!(
+                "{what}: still {} after {} s",
+                s.phase(),
+                limit.as_secs()
+            )));
         }
     }
 }
@@ -202,13 +211,16 @@ async fn wait_phase(
 /// Follows a trajectory with a progress bar until it is no longer being flown.
 async fn follow_trajectory(c: &VehicleClient, out: &Output) -> CliResult<Snapshot> {
     let bar = out.bar(1000, "trajectory");
-    tokio::time::sleep(Duration::from_millis(100)).await;
+    let since = Instant::now();
     let deadline = tokio::time::Instant::now() + WAIT_TRAJECTORY;
     loop {
         let s = gather(c, Duration::from_millis(400)).await?;
         alive(&s)?;
         if tokio::time::Instant::now() > deadline {
-            return Err(CliError::link(format!("still flying after {} s", WAIT_TRAJECTORY.as_secs())));
+            return Err(CliError::refused(format!("still flying after {} s", WAIT_TRAJECTORY.as_secs())));
+        }
+        if !fresh(&s, since) {
+            continue;
         }
         if let Some(p) = &s.progress {
             if p.duration > 0.0 {

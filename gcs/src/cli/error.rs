@@ -3,9 +3,9 @@
 //! | code | meaning |
 //! |---:|---|
 //! | 0 | done |
-//! | 1 | the vehicle refused (a command, a parameter, an upload) |
+//! | 1 | the vehicle refused (a command, a parameter, an upload), or did not get where `--wait` waited for |
 //! | 2 | usage or input error (bad flags, a bad file, an unknown parameter, an infeasible trajectory) |
-//! | 3 | link timeout (no vehicle, no answer) or a link that would not open |
+//! | 3 | link: it would not open, no vehicle, no answer after the retries, or an answer that makes no sense |
 
 use crate::client::ClientError;
 use std::process::ExitCode;
@@ -70,10 +70,7 @@ impl CliError {
 
 impl From<ClientError> for CliError {
     fn from(e: ClientError) -> Self {
-        match e {
-            ClientError::Protocol(m) => CliError::refused(m),
-            other => CliError::link(other.to_string()),
-        }
+        CliError::link(e.to_string())
     }
 }
 

@@ -8,10 +8,12 @@ use std::io::{IsTerminal, Write};
 use std::time::Duration;
 
 /// The CLI's writer (module docs).
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Output {
     /// JSON on stdout.
     pub json: bool,
+    /// A JSON document went out already (a failure's is then not printed: that one says `ok`).
+    json_printed: std::cell::Cell<bool>,
     quiet: bool,
     color_out: bool,
     color_err: bool,
@@ -42,6 +44,7 @@ impl Output {
         let colors = std::env::var_os("NO_COLOR").is_none();
         Self {
             json,
+            json_printed: std::cell::Cell::new(false),
             quiet,
             color_out: colors && std::io::stdout().is_terminal(),
             color_err: colors && std::io::stderr().is_terminal(),
@@ -76,6 +79,7 @@ impl Output {
     /// A JSON document on stdout (only with `--json`).
     pub fn json_value(&self, v: &serde_json::Value) {
         if self.json {
+            self.json_printed.set(true);
             stdout_line(&v.to_string());
         }
     }
@@ -94,10 +98,11 @@ impl Output {
         }
     }
 
-    /// The error, on stderr, and with `--json` also as `{"ok": false, "error": …}` on stdout.
+    /// The error, on stderr, and with `--json` also as `{"ok": false, "error": …}` on stdout unless
+    /// the command printed its own result (with `"ok": false`) already.
     pub fn error(&self, e: &CliError) {
         eprintln!("{} {}", Self::paint(self.color_err, Tone::Bad, "cyb: error:"), e.message);
-        if self.json {
+        if self.json && !self.json_printed.get() {
             let v = serde_json::json!({
                 "ok": false,
                 "error": { "kind": e.failure.name(), "message": e.message, "exit_code": e.failure.code() },

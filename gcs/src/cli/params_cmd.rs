@@ -216,7 +216,9 @@ async fn save(g: &Global, out: &Output, path: &Path) -> CliResult {
         values.len()
     );
     let text = file::render(values.iter().copied(), &header);
-    let tmp = path.with_extension("toml.part");
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".part");
+    let tmp = std::path::PathBuf::from(tmp);
     std::fs::write(&tmp, text)
         .and_then(|()| std::fs::rename(&tmp, path))
         .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
@@ -245,7 +247,13 @@ async fn load(g: &Global, out: &Output, path: &Path, partial: bool, dry_run: boo
         Ok(applied) => applied.write_order,
         Err(e) if partial => {
             out.warn(format!("skipping values refused in combination (--partial):\n{e}"));
-            e.accepted().entries().to_vec()
+            // What the table accepted, less what the vehicle already holds.
+            e.accepted()
+                .entries()
+                .iter()
+                .copied()
+                .filter(|x| base.get(x.id).to_bits() != x.value.to_bits())
+                .collect()
         }
         Err(e) => return Err(invalid(path, &e)),
     };

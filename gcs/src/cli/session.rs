@@ -10,7 +10,7 @@ use cyb_protocol::{MavMessage, MessageData};
 use std::time::Duration;
 
 /// How long to listen for other vehicles after the first one answered.
-const OTHERS_GRACE: Duration = Duration::from_millis(30);
+const OTHERS_GRACE: Duration = Duration::from_millis(100);
 
 /// A connected client (the vehicle has sent a heartbeat).
 pub async fn connect(g: &Global, out: &Output) -> CliResult<VehicleClient> {
@@ -19,13 +19,15 @@ pub async fn connect(g: &Global, out: &Output) -> CliResult<VehicleClient> {
     let timeout = Duration::from_secs_f64(g.timeout);
     let link = g.link.to_string();
     let spinner = out.spinner(&format!("waiting for a heartbeat on {link}"));
+    let start = tokio::time::Instant::now();
     let opened = tokio::time::timeout(timeout, VehicleClient::connect(config)).await;
     let client = match opened {
         Ok(Ok(c)) => c,
         Ok(Err(e)) => return Err(CliError::link(e.to_string())),
         Err(_) => return Err(CliError::link(format!("link '{link}': not open after {:.1} s", g.timeout))),
     };
-    let target = client.wait_vehicle(timeout).await;
+    // One budget for opening the link and hearing the vehicle.
+    let target = client.wait_vehicle(timeout.saturating_sub(start.elapsed())).await;
     spinner.finish_and_clear();
     let target = target.map_err(|e| {
         let others = client.link_state().other_systems;

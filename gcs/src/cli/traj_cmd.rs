@@ -23,6 +23,7 @@ use cyb_missions::upload::{
     Placement, TrajectoryFile, VehicleVerdict, check_for_upload, load_trajectory, summarize, to_poly_toml,
 };
 use cyb_params::{ParamId, ParamTable};
+use cyb_protocol::ned::Ned;
 use cyb_protocol::trajectory_wire::WireSegment;
 use serde_json::json;
 use std::path::Path;
@@ -46,26 +47,18 @@ fn load(path: &Path) -> CliResult<TrajectoryFile> {
 
 /// The limits as a firmware with default parameters has them.
 fn default_limits() -> FeasibilityLimits {
-    let t = ParamTable::new(&VehicleParams::reference());
-    limits_from(|id| t.get(id))
+    ParamTable::new(&VehicleParams::reference()).snapshot().feasibility_limits()
 }
 
-fn limits_from(get: impl Fn(ParamId) -> f32) -> FeasibilityLimits {
-    FeasibilityLimits {
-        thrust_fraction: get(ParamId::TrjThrustFrac),
-        max_tilt_rad: get(ParamId::TrjMaxTilt).to_radians(),
-        rate_fraction: get(ParamId::TrjRateFrac),
-        ..FeasibilityLimits::default()
-    }
-}
-
-/// The vehicle's limits, read from its parameters.
+/// The vehicle's limits, read from its parameters (the vehicle's own values are in range, so the
+/// table takes them).
 async fn vehicle_limits(c: &VehicleClient) -> CliResult<FeasibilityLimits> {
-    let mut values = Vec::new();
+    let mut table = ParamTable::new(&VehicleParams::reference());
     for id in [ParamId::TrjThrustFrac, ParamId::TrjMaxTilt, ParamId::TrjRateFrac] {
-        values.push((id, c.param_read(id.name()).await?.value));
+        let v = c.param_read(id.name()).await?.value;
+        table.set(id, v).map_err(|e| CliError::link(format!("the vehicle reports {e}")))?;
     }
-    Ok(limits_from(|id| values.iter().find(|(i, _)| *i == id).map_or(f32::NAN, |(_, v)| *v)))
+    Ok(table.snapshot().feasibility_limits())
 }
 
 fn limits_json(l: &FeasibilityLimits) -> serde_json::Value {
@@ -180,7 +173,8 @@ async fn upload(g: &Global, out: &Output, path: &Path, frame: Frame, start: bool
                     "the vehicle is on the ground: a relative trajectory starts (and stays) at its height",
                 );
             }
-            Placement::Relative { vehicle_enu_m: [p.y, p.x, -p.z] }
+            let enu = Ned([p.x, p.y, p.z]).to_world();
+            Placement::Relative { vehicle_enu_m: [enu.x(), enu.y(), enu.z()] }
         }
     };
     let offset = placement.offset_m(&f.segments);

@@ -51,22 +51,30 @@ pub const TOPICS: [(&str, &str); 12] = [
 pub struct WatchArgs {
     /// Topics or MAVLink message names (default: position, progress, controller, text).
     pub topics: Vec<String>,
-    /// At most this many lines per second and topic (default: every message).
-    #[arg(long, value_parser = positive)]
+    /// At most this many lines per second and topic, 0.001 to 10000 (default: every message).
+    #[arg(long, value_parser = rate_hz)]
     pub rate: Option<f64>,
     /// Stop after this many lines.
     #[arg(long)]
     pub count: Option<u64>,
-    /// Stop after this many seconds.
-    #[arg(long, value_parser = positive)]
+    /// Stop after this many seconds, at most a week.
+    #[arg(long, value_parser = duration_s)]
     pub duration: Option<f64>,
 }
 
-fn positive(s: &str) -> Result<f64, String> {
+fn within(s: &str, lo: f64, hi: f64, what: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err(format!("'{s}': expected a positive number")),
+        Ok(v) if (lo..=hi).contains(&v) => Ok(v),
+        _ => Err(format!("'{s}': expected {what} from {lo} to {hi}")),
     }
+}
+
+fn rate_hz(s: &str) -> Result<f64, String> {
+    within(s, 1e-3, 1e4, "a rate [Hz]")
+}
+
+fn duration_s(s: &str) -> Result<f64, String> {
+    within(s, 1e-3, 7.0 * 86400.0, "seconds")
 }
 
 /// The message id of a topic or message name; the error lists the topics.
@@ -124,12 +132,16 @@ pub async fn run(g: &Global, out: &Output, a: &WatchArgs) -> CliResult {
     let mut texts = Assembler::default();
     let mut printed = 0u64;
     loop {
-        let next = match end {
-            Some(e) => match tokio::time::timeout_at(e, sub.recv()).await {
-                Ok(n) => n,
-                Err(_) => break,
-            },
-            None => sub.recv().await,
+        let until = async {
+            match end {
+                Some(e) => tokio::time::sleep_until(e).await,
+                None => std::future::pending().await,
+            }
+        };
+        let next = tokio::select! {
+            n = sub.recv() => n,
+            _ = until => break,
+            _ = tokio::signal::ctrl_c() => break,
         };
         let Some(i) = next else {
             return Err(CliError::link(format!(

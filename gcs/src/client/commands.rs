@@ -4,9 +4,9 @@
 //! with `confirmation` + 1 up to [`COMMAND_ATTEMPTS`] times; the vehicle answers a retry of a
 //! command it accepted with the first ACK and does not run it again. `IN_PROGRESS` ACKs extend the
 //! wait. A refusal comes with the vehicle's STATUSTEXT saying why, which is collected for
-//! [`COMMAND_TEXT_GRACE`] after the ACK.
+//! [`TEXT_GRACE`](super::status_text::TEXT_GRACE) after the ACK.
 
-use super::status_text::{Assembler, StatusText};
+use super::status_text::{Assembler, StatusText, collect_texts};
 use super::subscription::Filter;
 use super::{ClientError, VehicleClient};
 use cyb_protocol::dialect::{COMMAND_LONG_DATA, MavCmd, MavResult};
@@ -17,8 +17,6 @@ use std::time::{Duration, Instant};
 pub const COMMAND_TIMEOUT: Duration = Duration::from_millis(400);
 /// Sends of one command before giving up.
 pub const COMMAND_ATTEMPTS: u32 = 5;
-/// How long texts are collected after a refusal.
-pub const COMMAND_TEXT_GRACE: Duration = Duration::from_millis(150);
 
 /// The vehicle's answer to a command.
 #[derive(Clone, Debug)]
@@ -107,12 +105,7 @@ impl VehicleClient {
                         }
                         let round_trip = start.elapsed();
                         if ack.result != MavResult::MAV_RESULT_ACCEPTED {
-                            let grace = tokio::time::Instant::now() + COMMAND_TEXT_GRACE;
-                            while let Ok(Some(i)) = tokio::time::timeout_at(grace, sub.recv()).await {
-                                if let MavMessage::STATUSTEXT(t) = i.message {
-                                    collected.extend(texts.push(&t));
-                                }
-                            }
+                            collect_texts(&mut sub, &mut texts, &mut collected).await;
                         }
                         return Ok(CommandReply {
                             command,

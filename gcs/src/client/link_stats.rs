@@ -2,12 +2,14 @@
 //! the counts behind loss and rate.
 //!
 //! Loss is counted from MAVLink 2 sequence numbers, per sending component of the vehicle: a jump
-//! of `d` (1 ≤ d < 128, modulo 256) after the newest frame means `d − 1` frames are missing. A frame
-//! behind the newest one (`d = 0` or `d ≥ 128`) is either a duplicate, when its number was seen
-//! already, or a late (reordered) one, which was counted missing and is now taken back: a window of
-//! the last 128 numbers remembers which were seen. So reordering is not loss, and duplicates are
-//! not traffic. The loss percentage is `lost / (lost + received)` over the last [`WINDOW_S`]
-//! seconds, and since connect; `received` counts distinct frames.
+//! of `d` (modulo 256) after the newest frame means `d − 1` frames are missing. A frame up to
+//! [`REORDER_WINDOW`] behind the newest one is either a duplicate, when its number was seen
+//! already, or a late (reordered) one, which was counted missing and is now taken back: a bit
+//! window remembers which numbers were seen. After a silence of [`OUTAGE`] any number counts as
+//! ahead: an outage that lost 128 frames or more would otherwise look like one late frame. So reordering is not loss, and duplicates are not
+//! traffic. The loss percentage is `lost / (lost + received)` over the last [`WINDOW_S`] seconds,
+//! and since connect; `received` counts distinct frames. Frames that arrive but do not decode
+//! (counted in `parse_errors`) count as lost, as their numbers are never seen.
 
 use cyb_protocol::dialect::{HEARTBEAT_DATA, MavAutopilot, MavModeFlag, MavState, MavType};
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
@@ -41,8 +43,8 @@ impl Heartbeat {
     }
 }
 
-/// A copy of the link's state, published by the client task once a second and on every change of
-/// target or heartbeat.
+/// A copy of the link's state, published by the client task at most every 20 ms while frames
+/// arrive, on every change of target or heartbeat, and once a second.
 #[derive(Clone, Debug, Default)]
 pub struct LinkState {
     /// The vehicle, once one has sent a heartbeat.
@@ -110,12 +112,19 @@ pub fn is_failsafe(h: &HEARTBEAT_DATA) -> bool {
     matches!(h.system_status, MavState::MAV_STATE_CRITICAL | MavState::MAV_STATE_EMERGENCY)
 }
 
-/// The newest sequence number of a component, and which of the 128 before it were seen (bit `i`:
-/// `newest − i`).
+/// How far behind the newest frame a frame may arrive and still count as late rather than as a
+/// jump ahead (half the sequence space).
+pub const REORDER_WINDOW: u32 = 128;
+/// A silence after which the next frame counts as ahead, whatever its number.
+pub const OUTAGE: Duration = Duration::from_millis(250);
+
+/// The newest sequence number of a component, and which of the [`REORDER_WINDOW`] before it were
+/// seen (bit `i`: `newest − i`).
 #[derive(Clone, Copy, Debug)]
 struct SeqWindow {
     newest: u8,
     seen: u128,
+    at: Instant,
 }
 
 /// The counting behind [`LinkState`] (module docs).
@@ -130,25 +139,35 @@ pub struct LinkCounter {
 
 impl LinkCounter {
     /// Counts a frame of the target's component `component` with sequence number `seq`.
-    pub fn frame(&mut self, state: &mut LinkState, component: u8, seq: u8) {
+    pub fn frame(&mut self, state: &mut LinkState, component: u8, seq: u8, now: Instant) {
         let Some(w) = self.windows.get_mut(&component) else {
-            self.windows.insert(component, SeqWindow { newest: seq, seen: 1 });
+            // What came before the first frame was never counted missing: mark it seen.
+            self.windows.insert(component, SeqWindow { newest: seq, seen: u128::MAX, at: now });
             state.received += 1;
             self.this_second.0 += 1;
             return;
         };
-        let d = seq.wrapping_sub(w.newest);
-        if (1..128).contains(&d) {
+        let back = w.newest.wrapping_sub(seq); // how far behind the newest, modulo 256
+        let after_outage = now.saturating_duration_since(w.at) >= OUTAGE;
+        if back == 0 && !after_outage {
+            state.duplicated += 1;
+            return;
+        }
+        if u32::from(back) >= REORDER_WINDOW || after_outage {
+            // Ahead of the newest by d (losses of 256 frames or more cannot be told from fewer:
+            // the numbers wrap).
+            let d = seq.wrapping_sub(w.newest);
+            let d = if d == 0 { 256 } else { u32::from(d) };
             w.newest = seq;
-            w.seen = (w.seen << d) | 1;
+            w.at = now;
+            w.seen = w.seen.checked_shl(d).unwrap_or(0) | 1;
             state.received += 1;
             state.lost += u64::from(d - 1);
             self.this_second.0 += 1;
             self.this_second.1 += i64::from(d - 1);
             return;
         }
-        let back = w.newest.wrapping_sub(seq); // 0 … 128 behind the newest
-        if back < 128 && w.seen & (1u128 << back) == 0 {
+        if w.seen & (1u128 << back) == 0 {
             // Counted missing when its successor came; it was only late.
             w.seen |= 1u128 << back;
             state.late += 1;
@@ -186,14 +205,21 @@ impl LinkCounter {
 mod tests {
     use super::*;
 
-    fn count(seqs: &[u8]) -> LinkState {
+    /// Counts frames that arrive `ms` after a start.
+    fn count_at(frames: &[(u8, u64)]) -> LinkState {
+        let t0 = Instant::now();
         let mut state = LinkState::default();
         let mut c = LinkCounter::default();
-        for &s in seqs {
-            c.frame(&mut state, 1, s);
+        for &(s, ms) in frames {
+            c.frame(&mut state, 1, s, t0 + Duration::from_millis(ms));
         }
         c.tick_second(&mut state, Duration::from_secs(1));
         state
+    }
+
+    /// Counts frames that arrive 1 ms apart.
+    fn count(seqs: &[u8]) -> LinkState {
+        count_at(&seqs.iter().enumerate().map(|(i, &s)| (s, i as u64)).collect::<Vec<_>>())
     }
 
     #[test]
@@ -216,7 +242,8 @@ mod tests {
 
     #[test]
     fn a_seeded_lossy_reordering_stream_shows_the_true_loss() {
-        // 20 % dropped, 10 % of the rest delivered 5 places late, 5 % duplicated.
+        // 20 % dropped, 10 % of the rest delivered 60 places late (a held frame in a burst), 5 %
+        // duplicated.
         let mut rng = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {
             rng ^= rng << 13;
@@ -232,7 +259,7 @@ mod tests {
                 continue;
             }
             if next() < 0.1 {
-                held.push((out.len() + 5, seq));
+                held.push((out.len() + 60, seq));
             } else {
                 out.push(seq);
                 if next() < 0.05 {
@@ -252,11 +279,23 @@ mod tests {
     }
 
     #[test]
+    fn a_long_outage_is_loss_and_a_frame_from_before_the_first_is_not_late() {
+        // 200 frames lost in an outage of 0.6 s: 202 is ahead, not 55 behind.
+        let s = count_at(&[(0, 0), (1, 1), (202, 600), (203, 601)]);
+        assert_eq!((s.received, s.lost, s.late, s.duplicated), (4, 200, 0, 0));
+        // 256 lost: the same number again, after the outage.
+        let s = count_at(&[(7, 0), (7, 900)]);
+        assert_eq!((s.received, s.lost, s.duplicated), (2, 255, 0));
+        let s = count(&[10, 9, 11]);
+        assert_eq!((s.received, s.lost, s.late), (2, 0, 0), "9 was never counted missing");
+    }
+
+    #[test]
     fn components_are_counted_apart() {
         let mut state = LinkState::default();
         let mut c = LinkCounter::default();
         for (comp, seq) in [(1, 10), (2, 200), (1, 11), (2, 201)] {
-            c.frame(&mut state, comp, seq);
+            c.frame(&mut state, comp, seq, Instant::now());
         }
         assert_eq!(state.lost, 0);
     }

@@ -1,9 +1,10 @@
 //! The parameter protocol, ground side.
 //!
-//! **Download.** `PARAM_REQUEST_LIST`, then every `PARAM_VALUE` is kept by its index. When the
-//! stream pauses for [`LIST_GAP`] (or never starts) the indices still missing are asked for one by
-//! one with `PARAM_REQUEST_READ`, [`READS_IN_FLIGHT`] at a time, round after round, until all are
-//! in; a round that brings nothing new counts against [`DOWNLOAD_IDLE_ROUNDS`]. On a lossy link the
+//! **Download.** `PARAM_REQUEST_LIST`, then every `PARAM_VALUE` is kept by its index; a list that
+//! brings nothing within [`FIRST_VALUE_WAIT`] is asked for again (5 times). When the stream pauses
+//! for [`LIST_GAP`] the indices still missing are asked for one by one with `PARAM_REQUEST_READ`,
+//! [`READS_IN_FLIGHT`] at a time, round after round, until all are in; a round that brings nothing
+//! new counts against [`DOWNLOAD_IDLE_ROUNDS`]. On a lossy link the
 //! result is therefore the same table as on a clean one, only later.
 //!
 //! **Set.** `PARAM_SET`, answered by the `PARAM_VALUE` of that name. The vehicle echoes the value
@@ -12,9 +13,10 @@
 //! (a late answer to something else), sends the set again, up to [`SET_ATTEMPTS`] times (a set is
 //! idempotent).
 
-use super::status_text::{Assembler, StatusText};
+use super::status_text::{Assembler, StatusText, collect_texts};
 use super::subscription::Filter;
 use super::{ClientError, VehicleClient};
+use cyb_protocol::conventions::{param_field, param_name};
 use cyb_protocol::dialect::{
     MavParamType, PARAM_REQUEST_LIST_DATA, PARAM_REQUEST_READ_DATA, PARAM_SET_DATA, PARAM_VALUE_DATA,
     STATUSTEXT_DATA,
@@ -25,6 +27,8 @@ use std::time::Duration;
 
 /// A pause in the list stream after which missing values are read one by one.
 pub const LIST_GAP: Duration = Duration::from_millis(60);
+/// Wait for the first value after a list request before asking again.
+pub const FIRST_VALUE_WAIT: Duration = Duration::from_millis(250);
 /// Reads outstanding at once while filling gaps.
 pub const READS_IN_FLIGHT: usize = 16;
 /// Rounds in a row that bring no new value before the download gives up.
@@ -51,7 +55,7 @@ pub struct ParamValue {
 impl ParamValue {
     fn from_message(m: &PARAM_VALUE_DATA) -> Self {
         Self {
-            name: name_of(&m.param_id),
+            name: param_name(&m.param_id).to_string(),
             value: m.param_value,
             index: m.param_index,
             kind: type_name(m.param_type),
@@ -90,20 +94,6 @@ pub struct SetReply {
     pub texts: Vec<StatusText>,
     /// Sends it took.
     pub attempts: u32,
-}
-
-/// The name in a `param_id` field (NUL-padded, or all 16 bytes).
-pub fn name_of(field: &[u8; 16]) -> String {
-    let end = field.iter().position(|&b| b == 0).unwrap_or(16);
-    String::from_utf8_lossy(&field[..end]).into_owned()
-}
-
-/// The name field for `name` (at most 16 bytes; longer names do not exist on the vehicle).
-pub fn name_field(name: &str) -> [u8; 16] {
-    let mut f = [0u8; 16];
-    let b = name.as_bytes();
-    f[..b.len().min(16)].copy_from_slice(&b[..b.len().min(16)]);
-    f
 }
 
 fn type_name(t: MavParamType) -> &'static str {
@@ -146,7 +136,7 @@ impl VehicleClient {
         self.send(list.clone()).await?;
         // Phase 1: the list stream, until it pauses.
         while let Ok(Some(i)) =
-            tokio::time::timeout(if count.is_some() { LIST_GAP } else { 10 * LIST_GAP }, sub.recv()).await
+            tokio::time::timeout(if count.is_some() { LIST_GAP } else { FIRST_VALUE_WAIT }, sub.recv()).await
         {
             if let MavMessage::PARAM_VALUE(v) = i.message {
                 count.get_or_insert(usize::from(v.param_count));
@@ -171,7 +161,7 @@ impl VehicleClient {
                     });
                 }
                 self.send(list.clone()).await?;
-                if let Ok(Some(i)) = tokio::time::timeout(10 * LIST_GAP, sub.recv()).await
+                if let Ok(Some(i)) = tokio::time::timeout(FIRST_VALUE_WAIT, sub.recv()).await
                     && let MavMessage::PARAM_VALUE(v) = i.message
                 {
                     count = Some(usize::from(v.param_count));
@@ -230,13 +220,13 @@ impl VehicleClient {
                 param_index: -1,
                 target_system: target.system,
                 target_component: target.component,
-                param_id: name_field(name).into(),
+                param_id: param_field(name).into(),
             });
             self.send(read).await?;
             let deadline = tokio::time::Instant::now() + SET_TIMEOUT;
             while let Ok(Some(i)) = tokio::time::timeout_at(deadline, sub.recv()).await {
                 if let MavMessage::PARAM_VALUE(v) = i.message
-                    && name_of(&v.param_id) == name
+                    && param_name(&v.param_id) == name
                 {
                     return Ok(ParamValue::from_message(&v));
                 }
@@ -262,7 +252,7 @@ impl VehicleClient {
                 param_value: value,
                 target_system: target.system,
                 target_component: target.component,
-                param_id: name_field(name).into(),
+                param_id: param_field(name).into(),
                 param_type: kind,
             });
             self.send(set).await?;
@@ -270,17 +260,12 @@ impl VehicleClient {
             while let Ok(Some(i)) = tokio::time::timeout_at(deadline, sub.recv()).await {
                 match i.message {
                     MavMessage::STATUSTEXT(t) => collected.extend(texts.push(&t)),
-                    MavMessage::PARAM_VALUE(v) if name_of(&v.param_id) == name => {
+                    MavMessage::PARAM_VALUE(v) if param_name(&v.param_id) == name => {
                         let echo = ParamValue::from_message(&v);
                         let accepted = echo.value.to_bits() == value.to_bits() || echo.value == value;
-                        // The refusal's STATUSTEXT follows the echo within the same poll.
-                        let grace = tokio::time::Instant::now() + super::commands::COMMAND_TEXT_GRACE;
                         if !accepted {
-                            while let Ok(Some(i)) = tokio::time::timeout_at(grace, sub.recv()).await {
-                                if let MavMessage::STATUSTEXT(t) = i.message {
-                                    collected.extend(texts.push(&t));
-                                }
-                            }
+                            // The refusal's STATUSTEXT follows the echo.
+                            collect_texts(&mut sub, &mut texts, &mut collected).await;
                             // An old value with no refusal: a late echo of something else (or our
                             // set was lost and this answers another request); ask again.
                             if collected.is_empty() && attempt + 1 < SET_ATTEMPTS {

@@ -1,7 +1,10 @@
 //! STATUSTEXT reassembly: a text longer than 50 bytes arrives in chunks with the same non-zero
-//! `id` and rising `chunk_seq`, the last one shorter than 50 bytes or NUL-terminated (MAVLink 2).
+//! `id` and rising `chunk_seq`, the last one NUL-terminated (MAVLink 2).
 
+use super::subscription::Subscription;
+use cyb_protocol::MavMessage;
 use cyb_protocol::dialect::{MavSeverity, STATUSTEXT_DATA};
+use std::time::Duration;
 
 /// A whole text.
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
@@ -28,6 +31,20 @@ pub fn level(s: MavSeverity) -> &'static str {
     }
 }
 
+/// How long the texts that explain an answer are waited for after it (the vehicle sends a
+/// refusal's STATUSTEXT right after the refusal).
+pub const TEXT_GRACE: Duration = Duration::from_millis(150);
+
+/// Adds the STATUSTEXTs that arrive on `sub` within [`TEXT_GRACE`] to `into`.
+pub async fn collect_texts(sub: &mut Subscription, assembler: &mut Assembler, into: &mut Vec<StatusText>) {
+    let grace = tokio::time::Instant::now() + TEXT_GRACE;
+    while let Ok(Some(i)) = tokio::time::timeout_at(grace, sub.recv()).await {
+        if let MavMessage::STATUSTEXT(t) = i.message {
+            into.extend(assembler.push(&t));
+        }
+    }
+}
+
 /// Joins chunks into texts.
 #[derive(Debug, Default)]
 pub struct Assembler {
@@ -41,7 +58,7 @@ impl Assembler {
         let bytes: &[u8] = &m.text[..];
         let end = bytes.iter().position(|&b| b == 0);
         let part = &bytes[..end.unwrap_or(bytes.len())];
-        let last = end.is_some() || bytes.len() < 50;
+        let last = end.is_some();
         let make = |sev: MavSeverity, text: &[u8]| StatusText {
             severity: sev as u8,
             level: level(sev),

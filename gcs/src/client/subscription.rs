@@ -10,9 +10,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 use tokio::sync::mpsc;
 
-/// Default queue length of a subscription.
-pub const DEFAULT_CAPACITY: usize = 1024;
-
 /// One received message, with its header and arrival time.
 #[derive(Clone, Debug)]
 pub struct Incoming {
@@ -77,10 +74,6 @@ impl Subscription {
     /// The next message; `None` once the link closed.
     pub async fn recv(&mut self) -> Option<Incoming> {
         self.rx.recv().await
-    }
-    /// The next message if one is queued.
-    pub fn try_recv(&mut self) -> Option<Incoming> {
-        self.rx.try_recv().ok()
     }
     /// Messages that did not fit in the queue so far.
     pub fn missed(&self) -> u64 {

@@ -169,7 +169,7 @@ fn on_message(
         }
         return false;
     };
-    counter.frame(state, header.component_id, header.sequence);
+    counter.frame(state, header.component_id, header.sequence, now);
     match message {
         MavMessage::HEARTBEAT(h) if header.component_id == target.component => {
             state.heartbeat = Some(Heartbeat { at: now, data: h.clone() });

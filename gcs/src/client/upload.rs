@@ -2,7 +2,10 @@
 //! `docs/protocol.md`).
 //!
 //! The vehicle drives the upload by asking for segments; this side answers each request with that
-//! segment. When the vehicle says nothing for [`RESEND_AFTER`], the last thing sent goes again (the
+//! segment. When the vehicle says nothing for the resend interval after our last send
+//! ([`RESEND_AFTER`], or three smoothed round trips when that is longer, up to
+//! [`RESEND_AFTER_MAX`], so a slow radio is not flooded; only answers to messages sent once are
+//! timed), the last thing sent goes again (the
 //! BEGIN before the first request, otherwise the last segment): the vehicle answers a repeated
 //! BEGIN with its current request, a segment it already has by asking for the one it wants, and
 //! the final segment of a finished upload with its ACK again. So every loss, in either direction,
@@ -11,7 +14,7 @@
 //! answered, so duplicated packets do not start an echo of extra segments. [`STALL_RESENDS`] resends in a row without
 //! progress end the upload with a timeout. The ACK must carry our id and CRC to count.
 
-use super::status_text::{Assembler, StatusText};
+use super::status_text::{Assembler, StatusText, collect_texts};
 use super::subscription::Filter;
 use super::{ClientError, VehicleClient};
 use cyb_protocol::dialect::{
@@ -23,10 +26,12 @@ use cyb_protocol::{MavMessage, MessageData};
 use std::time::{Duration, Instant};
 
 /// Silence after which the last message is sent again.
-pub const RESEND_AFTER: Duration = Duration::from_millis(50);
-/// Resends in a row without progress before giving up (×[`RESEND_AFTER`]: 2 s; longer than the
-/// vehicle's check of the longest trajectory).
-pub const STALL_RESENDS: u32 = 40;
+pub const RESEND_AFTER: Duration = Duration::from_millis(25);
+/// The longest resend interval, however slow the link.
+pub const RESEND_AFTER_MAX: Duration = Duration::from_millis(1000);
+/// Resends in a row without progress before giving up (× the interval: at least 2 s, longer than
+/// the vehicle's check of the longest trajectory).
+pub const STALL_RESENDS: u32 = 80;
 
 /// Where an upload is.
 #[derive(Clone, Copy, Debug)]
@@ -127,9 +132,14 @@ impl VehicleClient {
         let (mut segments_sent, mut resends, mut stalled) = (0usize, 0u32, 0u32);
         let mut highest = 0usize;
         let mut last_send_at = Instant::now();
+        let mut resend_after = RESEND_AFTER;
+        let mut srtt: Option<Duration> = None;
+        let mut resent = false;
         loop {
-            match tokio::time::timeout(RESEND_AFTER, sub.recv()).await {
+            let deadline = tokio::time::Instant::from_std(last_send_at + resend_after);
+            match tokio::time::timeout_at(deadline, sub.recv()).await {
                 Err(_) => {
+                    resent = true;
                     stalled += 1;
                     if stalled > STALL_RESENDS {
                         return Err(ClientError::Timeout {
@@ -155,10 +165,18 @@ impl VehicleClient {
                         }
                         let wanted = usize::from(r.seq) + 1;
                         if wanted > highest {
+                            if !resent {
+                                // Karn: only an answer to a message sent once times the round trip.
+                                let sample = last_send_at.elapsed();
+                                let s = srtt.map_or(sample, |s| (7 * s + sample) / 8);
+                                srtt = Some(s);
+                                resend_after = (3 * s).clamp(RESEND_AFTER, RESEND_AFTER_MAX);
+                            }
+                            resent = false;
                             highest = wanted;
                             stalled = 0;
                             progress(UploadProgress { requested: highest, count: segments.len() });
-                        } else if wanted < highest || last_send_at.elapsed() < RESEND_AFTER / 2 {
+                        } else if wanted < highest || last_send_at.elapsed() < resend_after / 2 {
                             // A stale request (the vehicle never goes back), or a duplicate of the
                             // one just answered: answering it would only echo on.
                             continue;
@@ -170,12 +188,7 @@ impl VehicleClient {
                     }
                     MavMessage::CYB_TRAJECTORY_ACK(a) if a.trajectory_id == id => {
                         if a.result != CybTrajectoryResult::CYB_TRAJECTORY_RESULT_ACCEPTED {
-                            let grace = tokio::time::Instant::now() + super::commands::COMMAND_TEXT_GRACE;
-                            while let Ok(Some(i)) = tokio::time::timeout_at(grace, sub.recv()).await {
-                                if let MavMessage::STATUSTEXT(t) = i.message {
-                                    collected.extend(texts.push(&t));
-                                }
-                            }
+                            collect_texts(&mut sub, &mut texts, &mut collected).await;
                         } else {
                             progress(UploadProgress { requested: segments.len(), count: segments.len() });
                         }

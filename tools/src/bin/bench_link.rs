@@ -2,7 +2,9 @@
 //! one real `cyb-sitl run` on loopback.
 //!
 //! - A full parameter download by the `cyb` vehicle client, and by pymavlink's `param_fetch_all`
-//!   (with `--python`, the interpreter of a venv that has pymavlink and our dialect's bindings).
+//!   (with `--python`, the interpreter of a venv that has pymavlink and our dialect's bindings),
+//!   on the clean link and through the lossy proxy (pymavlink does not ask again for what the list
+//!   lost, so there the table counts its complete runs and the values it got).
 //! - A 60-segment trajectory upload by the client, on the clean link and through
 //!   `cyb-lossy-proxy` (20 % drop, 5 % duplication, 10 % reordered by 15 ms, 1–3 ms delay, both
 //!   ways, seeded).
@@ -133,7 +135,14 @@ async fn uploads(
     Ok((ms, resends))
 }
 
-fn pymavlink(python: &PathBuf, port: u16, runs: usize) -> Result<Vec<f64>, String> {
+/// pymavlink's runs: times of the complete ones, and values received per run, of how many.
+struct PyRuns {
+    ms: Vec<f64>,
+    got: Vec<f64>,
+    count: f64,
+}
+
+fn pymavlink(python: &PathBuf, port: u16, runs: usize) -> Result<PyRuns, String> {
     let script = workspace_root().join("tools/interop/bench_param_fetch.py");
     let out = Command::new(python)
         .arg(script)
@@ -145,36 +154,48 @@ fn pymavlink(python: &PathBuf, port: u16, runs: usize) -> Result<Vec<f64>, Strin
     }
     let v: serde_json::Value =
         serde_json::from_slice(&out.stdout).map_err(|e| format!("pymavlink output: {e}"))?;
-    v["ms"]
-        .as_array()
-        .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
-        .ok_or("pymavlink: no 'ms'".into())
+    let list = |k: &str| -> Vec<f64> {
+        v[k].as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).collect()).unwrap_or_default()
+    };
+    Ok(PyRuns { ms: list("ms"), got: list("got"), count: v["count"].as_f64().unwrap_or(f64::NAN) })
+}
+
+impl PyRuns {
+    fn row(self, what: &'static str) -> Row {
+        let extra = format!(
+            "{}/{} runs complete, median {:.0} of {:.0} values",
+            self.ms.len(),
+            self.got.len(),
+            median(&self.got),
+            self.count
+        );
+        Row { what, ms: self.ms, target: "", extra }
+    }
+}
+
+/// A lossy proxy in front of the ground station's `gcs_port`; returns it and the address the
+/// vehicle should send to.
+fn lossy_proxy(bin: &std::path::Path, gcs_port: u16, seed: u32) -> Result<(Proc, String), String> {
+    let mut proxy = Command::new(bin.join("cyb-lossy-proxy"));
+    proxy.args(["--gcs", &format!("127.0.0.1:{gcs_port}")]);
+    proxy.args(["--drop", "0.2", "--duplicate", "0.05", "--reorder", "0.1", "--reorder-ms", "15"]);
+    proxy.args(["--delay-ms", "1", "--jitter-ms", "2", "--seed", &seed.to_string()]);
+    let (p, line) = start(proxy, "cyb-lossy-proxy:")?;
+    let side = line.split("vehicle-side ").nth(1).and_then(|s| s.split_whitespace().next());
+    Ok((p, side.ok_or("no vehicle-side address in the proxy's line")?.to_string()))
 }
 
 fn run(args: &Args) -> Result<Vec<Row>, String> {
     let bin = workspace_root().join("target/release");
-    let (clean, pym, lossy_gcs) = (
-        free_port().map_err(|e| e.to_string())?,
-        free_port().map_err(|e| e.to_string())?,
-        free_port().map_err(|e| e.to_string())?,
-    );
-    let mut proxy = Command::new(bin.join("cyb-lossy-proxy"));
-    proxy.args(["--gcs", &format!("127.0.0.1:{lossy_gcs}")]);
-    proxy.args(["--drop", "0.2", "--duplicate", "0.05", "--reorder", "0.1", "--reorder-ms", "15"]);
-    proxy.args(["--delay-ms", "1", "--jitter-ms", "2", "--seed", "7"]);
-    let (_proxy, line) = start(proxy, "cyb-lossy-proxy:")?;
-    let vehicle_side = line
-        .split("vehicle-side ")
-        .nth(1)
-        .and_then(|s| s.split_whitespace().next())
-        .ok_or("proxy line")?
-        .to_string();
+    let port = || free_port().map_err(|e| e.to_string());
+    let (clean, pym, lossy_gcs, lossy_pym) = (port()?, port()?, port()?, port()?);
+    let (_proxy, lossy_side) = lossy_proxy(&bin, lossy_gcs, 7)?;
+    let (_proxy_pym, lossy_pym_side) = lossy_proxy(&bin, lossy_pym, 8)?;
     let mut sitl = Command::new(bin.join("cyb-sitl"));
     sitl.arg("run");
-    for port in [clean, pym] {
-        sitl.args(["--link", &format!("udpout:127.0.0.1:{port}")]);
+    for to in [format!("127.0.0.1:{clean}"), format!("127.0.0.1:{pym}"), lossy_side, lossy_pym_side] {
+        sitl.args(["--link", &format!("udpout:{to}")]);
     }
-    sitl.args(["--link", &format!("udpout:{vehicle_side}")]);
     let (_sitl, _) = start(sitl, "cyb-sitl: vehicle")?;
     let segs = sixty_segments()?;
     let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().map_err(|e| e.to_string())?;
@@ -189,35 +210,28 @@ fn run(args: &Args) -> Result<Vec<Row>, String> {
         let (lup, resends) = uploads(&l, &segs, runs, 2000).await?;
         let loss = l.link_state().loss_total_pct();
         Ok::<_, String>(vec![
+            Row { what: "parameter download, cyb", ms: dl, target: "≤ 100 ms", extra: String::new() },
+            Row { what: "60-segment upload, cyb", ms: up, target: "≤ 300 ms", extra: String::new() },
             Row {
-                what: "parameter download, cyb client", ms: dl, target: "≤ 100 ms", extra: String::new()
-            },
-            Row { what: "60-segment upload, cyb client", ms: up, target: "≤ 300 ms", extra: String::new() },
-            Row {
-                what: "parameter download, cyb client, lossy proxy",
+                what: "parameter download, cyb, lossy proxy",
                 ms: ldl,
                 target: "",
-                extra: format!("{:.1} reads/run, vehicle→gcs loss {loss:.1} %", reads as f64 / runs as f64),
+                extra: format!(
+                    "{runs}/{runs} runs complete, {:.1} reads/run, vehicle→gcs loss {loss:.1} %",
+                    reads as f64 / runs as f64
+                ),
             },
             Row {
-                what: "60-segment upload, cyb client, lossy proxy",
+                what: "60-segment upload, cyb, lossy proxy",
                 ms: lup,
                 target: "",
-                extra: format!("{:.1} resends/run", resends as f64 / runs as f64),
+                extra: format!("{runs}/{runs} accepted, {:.1} resends/run", resends as f64 / runs as f64),
             },
         ])
     })?;
     if let Some(py) = &args.python {
-        let ms = pymavlink(py, pym, runs)?;
-        rows.insert(
-            1,
-            Row {
-                what: "parameter download, pymavlink param_fetch_all",
-                ms,
-                target: "",
-                extra: String::new(),
-            },
-        );
+        rows.insert(1, pymavlink(py, pym, runs)?.row("parameter download, pymavlink param_fetch_all"));
+        rows.insert(4, pymavlink(py, lossy_pym, runs)?.row("parameter download, pymavlink, lossy proxy"));
     }
     Ok(rows)
 }
@@ -234,21 +248,19 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    println!("| exchange (loopback, one SITL) | runs | median [ms] | min | max | target | notes |");
+    println!("| exchange (loopback, one SITL) | complete runs | median [ms] | min | max | target | notes |");
     println!("|---|---:|---:|---:|---:|---|---|");
     for r in &rows {
         let min = r.ms.iter().copied().fold(f64::INFINITY, f64::min);
         let max = r.ms.iter().copied().fold(0.0, f64::max);
-        println!(
-            "| {} | {} | {:.1} | {min:.1} | {max:.1} | {} | {} |",
-            r.what,
-            r.ms.len(),
-            median(&r.ms),
-            r.target,
-            r.extra
-        );
+        let times = if r.ms.is_empty() {
+            "— | — | —".to_string()
+        } else {
+            format!("{:.1} | {min:.1} | {max:.1}", median(&r.ms))
+        };
+        println!("| {} | {} | {times} | {} | {} |", r.what, r.ms.len(), r.target, r.extra);
     }
-    if let (Some(ours), Some(py)) = (rows.first(), rows.iter().find(|r| r.what.contains("pymavlink"))) {
+    if let (Some(ours), Some(py)) = (rows.first(), rows.get(1).filter(|r| r.what.contains("pymavlink"))) {
         println!("\npymavlink / cyb, median download time: {:.2}×", median(&py.ms) / median(&ours.ms));
     }
     ExitCode::SUCCESS

@@ -45,12 +45,6 @@ pub fn value_of(table: &ParamTable, id: ParamId) -> PARAM_VALUE_DATA {
     }
 }
 
-/// The name in a `param_id` field (NUL-padded, or all 16 bytes when exactly 16 long).
-pub fn name_of(field: &[u8; 16]) -> &str {
-    let end = field.iter().position(|&b| b == 0).unwrap_or(16);
-    core::str::from_utf8(&field[..end]).unwrap_or("")
-}
-
 impl ParamList {
     /// A download paced at one value every `interval_us`.
     pub fn new(interval_us: u64) -> Self {
@@ -124,13 +118,5 @@ mod tests {
         l.poll(TimeUs(1000));
         l.start(TimeUs(2000));
         assert_eq!(l.poll(TimeUs(2000)).map(|p| p.index()), Some(0));
-    }
-
-    #[test]
-    fn names_are_read_up_to_the_first_nul_or_all_sixteen_bytes() {
-        let mut f = [0u8; 16];
-        f[..5].copy_from_slice(b"ABC_D");
-        assert_eq!(name_of(&f), "ABC_D");
-        assert_eq!(name_of(b"ABCDEFGHIJKLMNOP"), "ABCDEFGHIJKLMNOP");
     }
 }
