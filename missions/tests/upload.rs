@@ -60,19 +60,7 @@ impl Drop for TempFile {
 
 /// The same path in `1/factor` of the time.
 fn faster(segments: &[PolySegment], factor: f32) -> Vec<PolySegment> {
-    segments
-        .iter()
-        .map(|s| {
-            let mut s = *s;
-            s.duration_s /= factor;
-            for axis in &mut s.coeffs {
-                for (k, c) in axis.iter_mut().enumerate() {
-                    *c *= factor.powi(k as i32);
-                }
-            }
-            s
-        })
-        .collect()
+    segments.iter().map(|s| s.time_scaled(factor)).collect()
 }
 
 /// A rest-to-rest septic step of `distance_m` on `axis` (0 = x, 2 = z) in `duration_s`, at 1 m height.

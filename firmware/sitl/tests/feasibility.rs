@@ -13,20 +13,7 @@ fn plan(file: &Path) -> PiecewisePolynomial {
 
 /// The same path in `1/factor` of the time.
 fn faster(t: &PiecewisePolynomial, factor: f32) -> PiecewisePolynomial {
-    let segs: Vec<PolySegment> = t
-        .segments()
-        .iter()
-        .map(|s| {
-            let mut s = *s;
-            s.duration_s /= factor;
-            for axis in &mut s.coeffs {
-                for (k, c) in axis.iter_mut().enumerate() {
-                    *c *= factor.powi(k as i32);
-                }
-            }
-            s
-        })
-        .collect();
+    let segs: Vec<PolySegment> = t.segments().iter().map(|s| s.time_scaled(factor)).collect();
     PiecewisePolynomial::from_segments(&segs).unwrap()
 }
 

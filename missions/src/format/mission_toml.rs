@@ -19,6 +19,7 @@
 //! ```
 
 use super::checks;
+use super::toml_text::{one_line, quoted};
 use crate::error::MissionError;
 use crate::mission::{Attribution, Environment, Mission, TimedWaypoint};
 use serde::Deserialize;
@@ -131,37 +132,4 @@ fn number(x: f64) -> String {
 
 fn vec3(v: &[f64; 3]) -> String {
     format!("[{}, {}, {}]", number(v[0]), number(v[1]), number(v[2]))
-}
-
-/// A TOML basic string.
-fn quoted(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + 2);
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            c if c.is_control() => {
-                let _ = write!(out, "\\u{:04X}", c as u32);
-            }
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
-/// The TOML parser's message on one line, with the 1-based line and column it points at.
-fn one_line(text: &str, e: &toml::de::Error) -> String {
-    let msg = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
-    match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            format!("line {line}, column {column}: {msg}")
-        }
-        None => msg,
-    }
 }

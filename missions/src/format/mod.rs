@@ -10,6 +10,7 @@
 
 pub(crate) mod checks;
 mod mission_toml;
+pub(crate) mod toml_text;
 mod upstream_yaml;
 
 pub use mission_toml::{TOML_FORMAT_VERSION, parse_toml_str, to_toml_string};

@@ -23,6 +23,7 @@
 //! write → read is exact. Whether the segments join up or are flyable is not this file's business:
 //! that is [`check_for_upload`](super::check_for_upload).
 
+use crate::format::toml_text::{one_line, quoted};
 use cyb_core::trajectory::{AXES, MAX_COEFFS, PolySegment};
 use serde::Deserialize;
 use std::fmt::Write;
@@ -253,39 +254,6 @@ fn number(x: f32) -> String {
     match short.parse::<f64>() {
         Ok(v) if (v as f32).to_bits() == x.to_bits() => short,
         _ => format!("{:?}", f64::from(x)),
-    }
-}
-
-/// A TOML basic string.
-fn quoted(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + 2);
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            c if c.is_control() => {
-                let _ = write!(out, "\\u{:04X}", c as u32);
-            }
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
-/// The TOML parser's message on one line, with the 1-based line and column it points at.
-fn one_line(text: &str, e: &toml::de::Error) -> String {
-    let msg = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
-    match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            format!("line {line}, column {column}: {msg}")
-        }
-        None => msg,
     }
 }
 

@@ -70,6 +70,21 @@ impl PolySegment {
         Self { duration_s, coeffs }
     }
 
+    /// The same path flown `factor` times as fast: duration `T / factor`, and `c_k · factorᵏ`, so
+    /// that `p'(τ) = p(factor · τ)` (velocities scale by `factor`, accelerations by `factor²`).
+    pub fn time_scaled(&self, factor: f32) -> Self {
+        let mut s = *self;
+        s.duration_s /= factor;
+        for axis in &mut s.coeffs {
+            let mut scale = 1.0;
+            for c in axis.iter_mut() {
+                *c *= scale;
+                scale *= factor;
+            }
+        }
+        s
+    }
+
     /// Checks what [`PiecewisePolynomial::try_push`] requires, reporting `index` in the error.
     fn validate(&self, index: usize) -> Result<(), TrajectoryError> {
         if !(self.duration_s.is_finite() && self.duration_s > 0.0) {
@@ -277,6 +292,23 @@ mod tests {
             assert_relative_eq!(f.yaw_rad, 0.1 + 0.2 * t + 0.3 * t * t, epsilon = 1e-6);
             assert_relative_eq!(f.yaw_rate_radps, 0.2 + 0.6 * t, epsilon = 1e-6);
             assert_relative_eq!(f.yaw_accel_radps2, 0.6, epsilon = 1e-6);
+        }
+    }
+
+    #[test]
+    fn a_time_scaled_segment_flies_the_same_path_faster() {
+        let s = known_segment(2.0);
+        let fast = s.time_scaled(2.0);
+        assert_eq!(fast.duration_s, 1.0);
+        for &t in &[0.0f32, 0.4, 1.1, 2.0] {
+            let (a, b) = (s.evaluate_local(t), fast.evaluate_local(t / 2.0));
+            assert_relative_eq!((a.position_m - b.position_m).norm(), 0.0, epsilon = 1e-5);
+            assert_relative_eq!((2.0 * a.velocity_mps - b.velocity_mps).norm(), 0.0, epsilon = 1e-4);
+            assert_relative_eq!(
+                (4.0 * a.acceleration_mps2 - b.acceleration_mps2).norm(),
+                0.0,
+                epsilon = 1e-3
+            );
         }
     }
 
