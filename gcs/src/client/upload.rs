@@ -180,6 +180,9 @@ impl VehicleClient {
                             // A stale request (the vehicle never goes back), or a duplicate of the
                             // one just answered: answering it would only echo on.
                             continue;
+                        } else {
+                            // Asked again: the answer to this send does not time the link.
+                            resent = true;
                         }
                         last_sent = segment(r.seq);
                         last_send_at = Instant::now();
