@@ -10,3 +10,4 @@
 pub mod cli;
 pub mod client;
 pub mod link;
+pub mod tui;

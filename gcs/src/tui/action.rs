@@ -1,0 +1,76 @@
+//! What the TUI asks the outside to do. The key handler only decides; the loop around it sends
+//! the commands (through the vehicle client), starts the recorder or quits, and reports each
+//! command's answer back as a [`Reply`](super::update::Reply).
+
+/// One request to the outside (module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// Arm the motors (`cyb arm`).
+    Arm,
+    /// Disarm; the vehicle refuses in the air (`cyb disarm`).
+    Disarm,
+    /// Take off (`cyb takeoff [ALT]`).
+    Takeoff {
+        /// Height above the vehicle [m]; `None` for the parameter `MIS_TAKEOFF_ALT`.
+        altitude_m: Option<f32>,
+    },
+    /// Land where the vehicle is (`cyb land`).
+    Land,
+    /// Fly the loaded trajectory (`cyb fly`).
+    Fly,
+    /// Hold where the vehicle is (`cyb hold`).
+    Hold,
+    /// Stop the motors in any state; the vehicle falls (`cyb kill`).
+    Kill,
+    /// Set a parameter, as `cyb params set NAME VALUE` (the value as typed: a number,
+    /// `true`/`false` or a choice's label; the outside checks both against the parameter table).
+    SetParam {
+        /// The parameter's name.
+        name: String,
+        /// Its new value, as typed.
+        value: String,
+    },
+    /// Switch controllers, as `cyb ctrl set` (`None` keeps the current one).
+    SelectController {
+        /// Outer controller's name (`geometric`, `mpctc`, …).
+        outer: Option<String>,
+        /// Inner controller's name (`pid`, `indi`).
+        inner: Option<String>,
+    },
+    /// Start recording telemetry.
+    StartRecording,
+    /// Stop recording telemetry.
+    StopRecording,
+    /// Leave the TUI.
+    Quit,
+}
+
+impl Action {
+    /// A short name for the log: `arm`, `takeoff`, `set INDI_RATE_K_X`, …
+    pub fn label(&self) -> String {
+        match self {
+            Action::Arm => "arm".into(),
+            Action::Disarm => "disarm".into(),
+            Action::Takeoff { altitude_m: Some(a) } => format!("takeoff {a} m"),
+            Action::Takeoff { altitude_m: None } => "takeoff".into(),
+            Action::Land => "land".into(),
+            Action::Fly => "fly".into(),
+            Action::Hold => "hold".into(),
+            Action::Kill => "kill".into(),
+            Action::SetParam { name, value } => format!("set {name} {value}"),
+            Action::SelectController { outer, inner } => {
+                let mut s = String::from("ctrl");
+                if let Some(o) = outer {
+                    s.push_str(&format!(" outer {o}"));
+                }
+                if let Some(i) = inner {
+                    s.push_str(&format!(" inner {i}"));
+                }
+                s
+            }
+            Action::StartRecording => "record".into(),
+            Action::StopRecording => "stop recording".into(),
+            Action::Quit => "quit".into(),
+        }
+    }
+}

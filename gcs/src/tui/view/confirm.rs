@@ -1,0 +1,95 @@
+//! The confirmation dialog: what will be done, and which key does it. The kill dialog is red.
+
+use super::chrome::centred;
+use super::palette;
+use crate::tui::model::ui::{Confirm, Request};
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::Line;
+use ratatui::widgets::{Block, Clear, Paragraph, Widget};
+
+/// The dialog's title, question and answer keys.
+pub fn text(request: Request) -> (&'static str, String, &'static str) {
+    match request {
+        Request::Arm => (" Arm ", "Arm the motors?".into(), "y arms · any other key cancels"),
+        Request::Takeoff { altitude_m: Some(a) } => (
+            " Take off ",
+            format!("Take off to {a} m above the vehicle?"),
+            "y takes off · any other key cancels",
+        ),
+        Request::Takeoff { altitude_m: None } => (
+            " Take off ",
+            "Take off to the default height (MIS_TAKEOFF_ALT)?".into(),
+            "y takes off · any other key cancels",
+        ),
+        Request::Fly => (" Fly ", "Fly the loaded trajectory?".into(), "y flies · any other key cancels"),
+        Request::Quit => {
+            (" Quit ", "The vehicle is ARMED. Quit anyway?".into(), "y quits · any other key stays")
+        }
+        Request::Kill => (
+            " KILL ",
+            "Stop the motors now? The vehicle falls.".into(),
+            "Ctrl-K again within 1 s kills · any other key cancels",
+        ),
+    }
+}
+
+/// Draws the dialog of `confirm` in the middle of `area` (the whole screen).
+pub fn render(confirm: &Confirm, area: Rect, buf: &mut Buffer) {
+    let (title, question, answer) = text(confirm.request);
+    let width = question.chars().count().max(answer.chars().count()) + 4;
+    let rect = centred(area, u16::try_from(width).unwrap_or(u16::MAX), 4);
+    let style = if confirm.request == Request::Kill { palette::bad() } else { palette::warn() };
+    Clear.render(rect, buf);
+    Paragraph::new(vec![Line::from(question), Line::styled(answer, palette::dim())])
+        .centered()
+        .block(Block::bordered().title(title).border_style(style))
+        .render(rect, buf);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::fixture::{self, at, draw};
+    use ratatui::style::{Color, Style};
+
+    #[test]
+    fn the_arm_dialog_in_full() {
+        let c = Confirm { request: Request::Arm, opened_at: at(0.0) };
+        let buf = draw(40, 6, |area, buf| render(&c, area, buf));
+        let mut expected = Buffer::with_lines([
+            "                                        ",
+            "   ┌ Arm ───────────────────────────┐   ",
+            "   │         Arm the motors?        │   ",
+            "   │ y arms · any other key cancels │   ",
+            "   └────────────────────────────────┘   ",
+            "                                        ",
+        ]);
+        expected.set_style(Rect::new(3, 1, 34, 4), Style::new().fg(Color::Yellow));
+        // The title takes the border's colour; the answer is dim, the padding around it is not.
+        expected.set_style(Rect::new(4, 2, 32, 2), Style::reset());
+        expected.set_style(Rect::new(5, 3, 30, 1), Style::new().fg(Color::DarkGray));
+        assert_eq!(buf, expected);
+    }
+
+    #[test]
+    fn the_kill_dialog_is_red_and_says_how() {
+        let c = Confirm { request: Request::Kill, opened_at: at(0.0) };
+        let buf = draw(70, 6, |area, buf| render(&c, area, buf));
+        fixture::assert_shows(&buf, "┌ KILL ─");
+        fixture::assert_shows(&buf, "Stop the motors now? The vehicle falls.");
+        fixture::assert_shows(&buf, "Ctrl-K again within 1 s kills · any other key cancels");
+        let (x, y) = fixture::find(&buf, "┌").unwrap();
+        assert_eq!(buf[(x, y)].fg, Color::Red);
+        for (r, words) in [
+            (Request::Takeoff { altitude_m: Some(1.5) }, "Take off to 1.5 m above the vehicle?"),
+            (Request::Takeoff { altitude_m: None }, "default height (MIS_TAKEOFF_ALT)"),
+            (Request::Fly, "Fly the loaded trajectory?"),
+            (Request::Quit, "The vehicle is ARMED. Quit anyway?"),
+        ] {
+            let c = Confirm { request: r, opened_at: at(0.0) };
+            let buf = draw(70, 6, |area, buf| render(&c, area, buf));
+            fixture::assert_shows(&buf, words);
+        }
+    }
+}

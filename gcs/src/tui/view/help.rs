@@ -1,0 +1,56 @@
+//! The help overlay: every key of [`KEY_MAP`] and every command of the prompt, in a box in the
+//! middle of the screen.
+
+use super::chrome::centred;
+use super::palette;
+use crate::tui::keys::KEY_MAP;
+use crate::tui::prompt::PROMPT_COMMANDS;
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Clear, Paragraph, Widget};
+
+/// Width of the keys' column.
+const KEYS_WIDTH: usize = 27;
+
+/// Draws the help overlay over `area` (the whole screen).
+pub fn render(area: Rect, buf: &mut Buffer) {
+    let key_style = Style::new().add_modifier(Modifier::BOLD);
+    let mut lines: Vec<Line> = KEY_MAP
+        .iter()
+        .map(|k| {
+            Line::from(vec![Span::styled(format!("{:<KEYS_WIDTH$}", k.keys), key_style), Span::raw(k.what)])
+        })
+        .collect();
+    lines.push(Line::styled("prompt commands", palette::dim()));
+    lines.extend(PROMPT_COMMANDS.iter().map(|(syntax, what)| {
+        Line::from(vec![Span::styled(format!("{syntax:<KEYS_WIDTH$}"), key_style), Span::raw(*what)])
+    }));
+    let width = lines.iter().map(Line::width).max().unwrap_or(0) + 2;
+    let height = lines.len() + 2;
+    let rect =
+        centred(area, u16::try_from(width).unwrap_or(u16::MAX), u16::try_from(height).unwrap_or(u16::MAX));
+    Clear.render(rect, buf);
+    let block = Block::bordered().title(" Help · Esc closes ").border_style(palette::focused());
+    Paragraph::new(lines).block(block).render(rect, buf);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::fixture::{self, draw};
+
+    #[test]
+    fn the_help_lists_every_key_and_every_prompt_command() {
+        let buf = draw(100, 30, render);
+        for k in KEY_MAP {
+            fixture::assert_shows(&buf, &format!("{:<KEYS_WIDTH$}{}", k.keys, k.what));
+        }
+        for (syntax, what) in PROMPT_COMMANDS {
+            fixture::assert_shows(&buf, &format!("{syntax:<KEYS_WIDTH$}{what}"));
+        }
+        fixture::assert_shows(&buf, "┌ Help · Esc closes ");
+        fixture::assert_shows(&buf, "Ctrl-K Ctrl-K");
+    }
+}

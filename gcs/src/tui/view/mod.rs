@@ -1,0 +1,154 @@
+//! The view: a pure function of the [`App`] into a buffer, one file per panel.
+//!
+//! ```text
+//!  status bar ─────────────────────────────────────────────────────────────
+//!  ┌ 1 Flight · top XY ──────┐┌ side XZ ───────────────┐┌ 2 Estimator ───┐
+//!  └─────────────────────────┘└────────────────────────┘└────────────────┘
+//!  ┌ 3 Control ──────────┐┌ 4 Motors ──────────┐┌ 5 Messages ────────────┐
+//!  └─────────────────────┘└────────────────────┘└────────────────────────┘
+//!  footer: the prompt, or the main keys
+//! ```
+//!
+//! `z` gives the focused panel the whole body. Overlays (help, a confirmation) are drawn last,
+//! over the middle of the screen.
+
+pub mod chrome;
+pub mod confirm;
+pub mod control;
+pub mod estimator;
+pub mod flight;
+pub mod footer;
+pub mod help;
+pub mod messages;
+pub mod motors;
+pub mod palette;
+pub mod status_bar;
+
+use super::model::App;
+use super::model::ui::{Overlay, Panel};
+use ratatui::Frame;
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::widgets::Widget;
+
+/// Width of the estimator panel.
+const ESTIMATOR_WIDTH: u16 = 40;
+/// Share of the body the flight view and the estimator get [%].
+const TOP_PCT: u16 = 58;
+
+/// Draws the whole screen of `app` into the frame.
+pub fn render(app: &App, frame: &mut Frame) {
+    frame.render_widget(app, frame.area());
+}
+
+impl Widget for &App {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let [status, body, footer] =
+            Layout::vertical([Constraint::Length(1), Constraint::Fill(1), Constraint::Length(1)]).areas(area);
+        status_bar::render(self, status, buf);
+        if self.ui.zoomed {
+            panel(self, self.ui.focus, body, buf);
+        } else {
+            let [top, bottom] =
+                Layout::vertical([Constraint::Percentage(TOP_PCT), Constraint::Fill(1)]).areas(body);
+            let [flight, estimator] =
+                Layout::horizontal([Constraint::Fill(1), Constraint::Length(ESTIMATOR_WIDTH)]).areas(top);
+            let [control, motors, messages] =
+                Layout::horizontal([Constraint::Fill(4), Constraint::Fill(3), Constraint::Fill(5)])
+                    .areas(bottom);
+            panel(self, Panel::Flight, flight, buf);
+            panel(self, Panel::Estimator, estimator, buf);
+            panel(self, Panel::Control, control, buf);
+            panel(self, Panel::Motors, motors, buf);
+            panel(self, Panel::Messages, messages, buf);
+        }
+        footer::render(self, footer, buf);
+        match &self.ui.overlay {
+            Some(Overlay::Help) => help::render(area, buf),
+            Some(Overlay::Confirm(c)) => confirm::render(c, area, buf),
+            Some(Overlay::Prompt(_)) | None => {}
+        }
+    }
+}
+
+/// Draws one panel of `app` into `area`.
+pub fn panel(app: &App, panel: Panel, area: Rect, buf: &mut Buffer) {
+    match panel {
+        Panel::Flight => flight::render(app, area, buf),
+        Panel::Estimator => estimator::render(app, area, buf),
+        Panel::Control => control::render(app, area, buf),
+        Panel::Motors => motors::render(app, area, buf),
+        Panel::Messages => messages::render(app, area, buf),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::fixture::{self, hovering};
+    use crate::tui::update::{Msg, update};
+    use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+    use ratatui::Terminal;
+    use ratatui::backend::TestBackend;
+
+    fn screen(app: &App, width: u16, height: u16) -> Buffer {
+        let mut terminal =
+            Terminal::new(TestBackend::new(width, height)).expect("the test backend cannot fail");
+        terminal.draw(|f| render(app, f)).expect("the test backend cannot fail");
+        terminal.backend().buffer().clone()
+    }
+
+    fn key(app: &mut App, c: char) {
+        update(app, Msg::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE)));
+    }
+
+    #[test]
+    fn the_screen_has_every_panel_between_the_status_bar_and_the_footer() {
+        let app = hovering();
+        let buf = screen(&app, 160, 45);
+        let lines = fixture::lines(&buf);
+        assert!(
+            lines[0]
+                .starts_with(" sys 1 │ hb 0.4 s │ 83 msg/s │ loss 2.0 % │ ARMED │ mode hold │ phase hover")
+        );
+        assert!(lines[44].starts_with(" ? help  a arm"));
+        for title in ["1 Flight · top XY", "side XZ", "2 Estimator", "3 Control", "4 Motors", "5 Messages"] {
+            fixture::assert_shows(&buf, title);
+        }
+        // The focused panel's border is highlighted, the others' are not.
+        let (x, y) = fixture::find(&buf, "1 Flight").unwrap();
+        assert_eq!(buf[(x - 2, y)].style(), buf[(x - 2, y)].style().patch(palette::focused()));
+        let (x, y) = fixture::find(&buf, "4 Motors").unwrap();
+        assert_eq!(buf[(x - 2, y)].fg, ratatui::style::Color::Reset);
+    }
+
+    #[test]
+    fn zoom_help_and_dialogs_draw_over_the_panels() {
+        let mut app = hovering();
+        key(&mut app, '4');
+        key(&mut app, 'z');
+        let buf = screen(&app, 100, 30);
+        fixture::assert_shows(&buf, "4 Motors");
+        assert!(fixture::find(&buf, "3 Control").is_none(), "zoomed: only the focused panel");
+        fixture::assert_shows(&buf, "zoomed: z or Esc");
+        key(&mut app, '?');
+        fixture::assert_shows(&screen(&app, 100, 30), "Help · Esc closes");
+        update(&mut app, Msg::Key(KeyEvent::new(KeyCode::Esc, KeyModifiers::NONE)));
+        key(&mut app, 'a');
+        let buf = screen(&app, 100, 30);
+        fixture::assert_shows(&buf, "Arm the motors?");
+        assert!(fixture::find(&buf, "Help · Esc closes").is_none());
+    }
+
+    #[test]
+    fn ten_minutes_of_history_render_on_a_small_and_a_large_screen() {
+        let app = App::synthetic(fixture::t0(), std::time::Duration::from_secs(600));
+        for (w, h) in [(200, 60), (80, 24), (20, 5)] {
+            let buf = screen(&app, w, h);
+            assert_eq!(buf.area.width, w);
+        }
+        let buf = screen(&app, 200, 60);
+        fixture::assert_shows(&buf, "phase trajectory");
+        fixture::assert_shows(&buf, "traj active id 7 · seg 11/12");
+    }
+}
