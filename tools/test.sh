@@ -61,11 +61,15 @@ fi
 dialects=$("$venv/bin/python" -c 'import os, pymavlink; print(os.path.dirname(pymavlink.__file__))')/dialects/v20
 "$venv/bin/python" -m pymavlink.tools.mavgen --lang=Python3 --wire-protocol=2.0 \
     --output="$dialects/cybflight.py" protocol/mavlink/cybflight.xml >/dev/null
+command -v tmux >/dev/null 2>&1 || apt_install tmux   # the TUI's end-to-end test drives it
 cargo build --quiet --release -p cyb-sitl -p cyb-params -p cyb-gcs -p cyb-tools --features cyb-params/std
 (cd tools/interop && "../../$venv/bin/python" -m pytest -q -s -p no:cacheprovider)
 
 step "ground station link benchmark (release): parameter download and 60-segment upload, against pymavlink"
 cargo run --quiet --release -p cyb-tools --bin cyb-bench-link -- --runs 10 --python "$venv/bin/python"
+
+step "TUI: a frame with 10 minutes of history, and 2000 telemetry messages/s (release)"
+cargo run --quiet --release -p cyb-tools --bin cyb-bench-tui
 
 step "SITL real-time factor (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-bench-rtf -- --runs 3

@@ -9,8 +9,10 @@ pub mod error;
 mod output;
 mod params_cmd;
 mod session;
+mod sim_child;
 mod status;
 mod traj_cmd;
+mod tui_cmd;
 mod watch;
 
 use crate::link::LinkSpec;
@@ -111,6 +113,15 @@ pub enum Command {
     Ctrl(CtrlCommand),
     /// Stream telemetry as lines or JSON (one object per message).
     Watch(watch::WatchArgs),
+    /// The terminal ground station on --link (press ? for the keys).
+    Tui,
+    /// Start a simulated vehicle (cyb-sitl run) on a free local port and open the TUI on it; the
+    /// vehicle stops when the TUI ends.
+    Sim {
+        /// Flags for `cyb-sitl run`, after `--` (e.g. `cyb sim -- --seed 3 --param-file v.params`).
+        #[arg(last = true)]
+        sitl_args: Vec<String>,
+    },
 }
 
 /// `cyb params …`
@@ -248,5 +259,7 @@ async fn run(cli: &Cli, out: &Output) -> CliResult {
         Command::Kill { yes } => actions::kill(g, out, *yes).await,
         Command::Ctrl(c) => ctrl::run(g, out, c).await,
         Command::Watch(a) => watch::run(g, out, a).await,
+        Command::Tui => tui_cmd::tui(g, out).await,
+        Command::Sim { sitl_args } => tui_cmd::sim(g, out, sitl_args).await,
     }
 }

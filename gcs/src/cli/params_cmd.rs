@@ -121,7 +121,7 @@ async fn get(g: &Global, out: &Output, names: &[String]) -> CliResult {
 }
 
 /// `NAME = VALUE` as TOML: numbers and booleans as they are, anything else as a quoted label.
-fn as_toml_line(name: &str, value: &str) -> String {
+pub(super) fn as_toml_line(name: &str, value: &str) -> String {
     let v = value.trim();
     let bare = v.parse::<f64>().is_ok() || v == "true" || v == "false";
     if bare { format!("{name} = {v}") } else { format!("{name} = \"{}\"", v.replace(['"', '\\'], "")) }

@@ -75,6 +75,10 @@ impl Subscription {
     pub async fn recv(&mut self) -> Option<Incoming> {
         self.rx.recv().await
     }
+    /// The next message if one is queued (to drain a burst without waiting).
+    pub fn try_recv(&mut self) -> Option<Incoming> {
+        self.rx.try_recv().ok()
+    }
     /// Messages that did not fit in the queue so far.
     pub fn missed(&self) -> u64 {
         self.missed.load(Ordering::Relaxed)

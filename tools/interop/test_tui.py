@@ -1,0 +1,83 @@
+"""The terminal ground station end to end, in tmux: `cyb sim` starts its own SITL, the keys arm the
+vehicle, take off, retune a parameter in the air and land, `q` quits, and afterwards the terminal
+is restored and no SITL is left running."""
+
+import shutil
+import subprocess
+import time
+
+import pytest
+
+from cli import CYB
+
+pytestmark = pytest.mark.skipif(shutil.which("tmux") is None, reason="tmux is missing (tools/test.sh installs it)")
+
+SESSION = "cyb-tui-test"
+
+
+def tmux(*args):
+    return subprocess.run(["tmux", *args], capture_output=True, text=True, check=True).stdout
+
+
+def screen():
+    return tmux("capture-pane", "-t", SESSION, "-p")
+
+
+def wait_screen(text, timeout, what):
+    deadline, s = time.time() + timeout, ""
+    while time.time() < deadline:
+        s = screen()
+        if text in s:
+            return s
+        time.sleep(0.2)
+    raise AssertionError(f"{what}: {text!r} not on screen within {timeout} s:\n{s}")
+
+
+def keys(*k):
+    for key in k:
+        tmux("send-keys", "-t", SESSION, key)
+        time.sleep(0.25)
+
+
+def sitl_pids():
+    out = subprocess.run(["pgrep", "-f", "cyb-sitl run --link udpout:127.0.0.1"], capture_output=True, text=True)
+    return set(out.stdout.split())
+
+
+def test_cyb_sim_arm_takeoff_retune_land_and_quit_clean():
+    assert CYB.exists(), f"{CYB} is missing"
+    before = sitl_pids()
+    subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+    tmux("new-session", "-d", "-s", SESSION, "-x", "200", "-y", "55",
+         f"{CYB} sim; echo CYB-EXITED rc=$?; sleep 60")
+    try:
+        wait_screen("phase disarmed", 20, "the TUI on the simulated vehicle")
+        wait_screen("state healthy", 20, "the estimator ready")
+        assert len(sitl_pids() - before) == 1, "cyb sim started one SITL"
+
+        keys("a")
+        assert "ARMED" not in screen().split("\n")[0], "one key does not arm"
+        keys("y")
+        wait_screen("ARMED", 5, "armed after a, y")
+        keys("t", "y")
+        wait_screen("phase hover", 20, "hovering after the takeoff")
+
+        keys(":")
+        tmux("send-keys", "-t", SESSION, "set INDI_RATE_K_X 90", "Enter")
+        wait_screen("INDI_RATE_K_X = 90.0", 5, "the confirmed parameter value")
+        s = screen()
+        tracking = [l for l in s.splitlines() if "tracking" in l and " m now" in l]
+        assert tracking, s
+        now = float(tracking[0].split("tracking", 1)[1].split("m now")[0].strip())
+        assert 0.0 <= now < 0.2, tracking[0]
+
+        keys("l")
+        wait_screen("phase disarmed", 30, "landed and disarmed")
+        keys("q")
+        wait_screen("CYB-EXITED rc=0", 10, "quit")
+        s = screen()
+        assert "Flight" not in s and "phase" not in s, f"the terminal was not restored:\n{s}"
+        time.sleep(0.5)
+        assert sitl_pids() - before == set(), "a SITL child was left running"
+    finally:
+        subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
