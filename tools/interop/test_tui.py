@@ -2,6 +2,7 @@
 vehicle, take off, retune a parameter in the air and land, `q` quits, and afterwards the terminal
 is restored and no SITL is left running."""
 
+import os
 import shutil
 import subprocess
 import time
@@ -13,10 +14,13 @@ from cli import CYB
 pytestmark = pytest.mark.skipif(shutil.which("tmux") is None, reason="tmux is missing (tools/test.sh installs it)")
 
 SESSION = "cyb-tui-test"
+# A tmux server of our own (and no user config), so another run on the machine cannot interfere.
+SERVER = f"cyb-tui-test-{os.getpid()}"
 
 
-def tmux(*args):
-    return subprocess.run(["tmux", *args], capture_output=True, text=True, check=True).stdout
+def tmux(*args, check=True):
+    return subprocess.run(["tmux", "-L", SERVER, "-f", "/dev/null", *args],
+                          capture_output=True, text=True, check=check).stdout
 
 
 def screen():
@@ -39,23 +43,35 @@ def keys(*k):
         time.sleep(0.25)
 
 
-def sitl_pids():
-    out = subprocess.run(["pgrep", "-f", "cyb-sitl run --link udpout:127.0.0.1"], capture_output=True, text=True)
-    return set(out.stdout.split())
+def descendants(pid):
+    """The processes below `pid`, as (pid, command) pairs."""
+    out = subprocess.run(["ps", "-e", "-o", "pid=,ppid=,args="], capture_output=True, text=True).stdout
+    rows = [l.split(None, 2) for l in out.splitlines() if len(l.split(None, 2)) == 3]
+    found, frontier = [], {str(pid)}
+    while frontier:
+        kids = [(p, a) for p, pp, a in rows if pp in frontier]
+        found += kids
+        frontier = {p for p, _ in kids}
+    return found
+
+
+def sitls(pane_pid):
+    return [p for p, a in descendants(pane_pid) if "cyb-sitl run" in a]
 
 
 def test_cyb_sim_arm_takeoff_retune_land_and_quit_clean():
     assert CYB.exists(), f"{CYB} is missing"
-    before = sitl_pids()
-    subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
     tmux("new-session", "-d", "-s", SESSION, "-x", "200", "-y", "55",
          f"{CYB} sim; echo CYB-EXITED rc=$?; sleep 60")
     try:
+        pane = int(tmux("list-panes", "-t", SESSION, "-F", "#{pane_pid}").split()[0])
         wait_screen("phase disarmed", 20, "the TUI on the simulated vehicle")
         wait_screen("state healthy", 20, "the estimator ready")
-        assert len(sitl_pids() - before) == 1, "cyb sim started one SITL"
+        children = sitls(pane)
+        assert len(children) == 1, f"cyb sim started one SITL: {descendants(pane)}"
 
         keys("a")
+        time.sleep(0.5)  # several redraws
         assert "ARMED" not in screen().split("\n")[0], "one key does not arm"
         keys("y")
         wait_screen("ARMED", 5, "armed after a, y")
@@ -65,6 +81,7 @@ def test_cyb_sim_arm_takeoff_retune_land_and_quit_clean():
         keys(":")
         tmux("send-keys", "-t", SESSION, "set INDI_RATE_K_X 90", "Enter")
         wait_screen("INDI_RATE_K_X = 90.0", 5, "the confirmed parameter value")
+        time.sleep(2.0)  # flown on the new gain for a while
         s = screen()
         tracking = [l for l in s.splitlines() if "tracking" in l and " m now" in l]
         assert tracking, s
@@ -78,6 +95,7 @@ def test_cyb_sim_arm_takeoff_retune_land_and_quit_clean():
         s = screen()
         assert "Flight" not in s and "phase" not in s, f"the terminal was not restored:\n{s}"
         time.sleep(0.5)
-        assert sitl_pids() - before == set(), "a SITL child was left running"
+        left = [p for p in children if subprocess.run(["kill", "-0", p], capture_output=True).returncode == 0]
+        assert not left, f"the SITL child {left} was left running"
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+        tmux("kill-server", check=False)

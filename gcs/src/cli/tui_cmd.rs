@@ -6,8 +6,9 @@
 //! `Msg` for `update`. Each `Action` it returns is run as its own task on the vehicle client, and
 //! its answer comes back as a `Msg::Reply`, so a slow command never freezes the screen.
 //!
-//! `ratatui::init` restores the terminal on a panic, and `ratatui::restore` on every way out.
-//! `cyb sim` holds its SITL child in a guard that stops it however the TUI ends.
+//! `ratatui::try_init` restores the terminal on a panic, and `ratatui::restore` on every way out:
+//! quitting, a closed link, a failed action, SIGTERM and SIGHUP. `cyb sim` holds its SITL child in
+//! a guard that stops it on all of those too; only a SIGKILL of `cyb` leaves it running.
 
 use super::error::{CliError, CliResult};
 use super::output::Output;
@@ -77,7 +78,15 @@ fn key_reader(tx: mpsc::Sender<crossterm::event::KeyEvent>, stop: Arc<AtomicBool
 }
 
 async fn run(client: VehicleClient, mut child: Option<&mut SitlChild>) -> CliResult {
-    let mut terminal = ratatui::init();
+    use tokio::signal::unix::{SignalKind, signal};
+    let signal_err = |e: std::io::Error| CliError::link(format!("cannot watch for signals: {e}"));
+    let mut term = signal(SignalKind::terminate()).map_err(signal_err)?;
+    let mut hangup = signal(SignalKind::hangup()).map_err(signal_err)?;
+    let mut terminal =
+        ratatui::try_init().map_err(|e| CliError::input(format!("the TUI needs a terminal: {e}")))?;
+    // Pasted text arrives as one paste event, which is ignored, not as key presses that could
+    // confirm a dialog.
+    let _ = crossterm::execute!(std::io::stdout(), crossterm::event::EnableBracketedPaste);
     let stop = Arc::new(AtomicBool::new(false));
     let (key_tx, mut keys) = mpsc::channel(KEY_QUEUE);
     key_reader(key_tx, stop.clone());
@@ -86,8 +95,16 @@ async fn run(client: VehicleClient, mut child: Option<&mut SitlChild>) -> CliRes
         let mut sub = client.subscribe(Filter::All, TELEMETRY_QUEUE).await?;
         let mut app = App::new(Instant::now());
         let mut tick = tokio::time::interval(TICK);
+        tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+        let mut tasks = tokio::task::JoinSet::new();
         loop {
             let msg = tokio::select! {
+                _ = term.recv() => return Ok(()),
+                _ = hangup.recv() => return Ok(()),
+                Some(done) = tasks.join_next() => match done {
+                    Ok(()) => continue,
+                    Err(e) => return Err(CliError::link(format!("an action failed: {e}"))),
+                },
                 k = keys.recv() => match k {
                     Some(k) => Msg::Key(k),
                     None => return Err(CliError::link("the terminal closed")),
@@ -121,7 +138,7 @@ async fn run(client: VehicleClient, mut child: Option<&mut SitlChild>) -> CliRes
                     return Ok(());
                 }
                 let (c, tx) = (client.clone(), reply_tx.clone());
-                tokio::spawn(async move {
+                tasks.spawn(async move {
                     let reply = perform(&c, action).await;
                     let _ = tx.send(reply).await;
                 });
@@ -130,6 +147,7 @@ async fn run(client: VehicleClient, mut child: Option<&mut SitlChild>) -> CliRes
     }
     .await;
     stop.store(true, Ordering::Relaxed);
+    let _ = crossterm::execute!(std::io::stdout(), crossterm::event::DisableBracketedPaste);
     ratatui::restore();
     result
 }

@@ -73,7 +73,8 @@ pub fn on_key(app: &mut App, key: KeyEvent) -> Vec<Action> {
     if key.kind != KeyEventKind::Press {
         return Vec::new();
     }
-    if is_ctrl(&key, 'k') {
+    // Not inside the prompt, where Ctrl-K is readline's "delete to the end of the line".
+    if is_ctrl(&key, 'k') && !matches!(app.ui.overlay, Some(Overlay::Prompt(_))) {
         return kill_key(app);
     }
     match app.ui.overlay.take() {
@@ -299,10 +300,12 @@ mod tests {
         // Any other key cancels it; y does not kill.
         assert_eq!(keys(&mut app, [ch('y'), ctrl('k')]), []);
         assert_eq!(keys(&mut app, [ch('x'), ctrl('k')]), []);
-        // It works over any overlay.
+        // It works over any overlay but the prompt, where Ctrl-K edits the line as in readline.
         let mut app = hovering();
         assert_eq!(keys(&mut app, [ch('?'), ctrl('k'), ctrl('k')]), [Action::Kill]);
-        assert_eq!(keys(&mut app, [ch(':'), ch('s'), ctrl('k'), ctrl('k')]), [Action::Kill]);
+        assert_eq!(keys(&mut app, [ch(':'), ch('s'), ctrl('k'), ctrl('k')]), []);
+        assert!(matches!(app.ui.overlay, Some(Overlay::Prompt(_))));
+        keys(&mut app, [Msg::Key(KeyEvent::new(KeyCode::Esc, KeyModifiers::NONE))]);
         assert_eq!(keys(&mut app, [ch('a'), ctrl('k'), ctrl('k')]), [Action::Kill]);
         assert_eq!(keys(&mut app, [ch('K'), ch('k'), ch('K')]), [], "K alone is nothing");
     }

@@ -246,7 +246,9 @@ pub struct ProgressSample {
 impl ProgressSample {
     /// The fraction flown, 0..1 (0 for a trajectory of no duration).
     pub fn fraction(&self) -> f64 {
-        if self.duration_s > 0.0 { f64::from(self.along_s / self.duration_s).clamp(0.0, 1.0) } else { 0.0 }
+        let f = f64::from(self.along_s / self.duration_s);
+        // NaN and ±∞ (a bad message, or no duration) count as no progress.
+        if self.duration_s > 0.0 && f.is_finite() { f.clamp(0.0, 1.0) } else { 0.0 }
     }
 }
 

@@ -28,3 +28,8 @@ pub fn focus_block<'a>(app: &App, panel: Panel) -> Block<'a> {
 pub fn centred(area: Rect, width: u16, height: u16) -> Rect {
     area.centered(Constraint::Length(width.min(area.width)), Constraint::Length(height.min(area.height)))
 }
+
+/// `x` as a gauge's ratio: clamped to 0..1, and 0 when not finite (a gauge asserts its range).
+pub fn unit_ratio(x: f64) -> f64 {
+    if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 }
+}

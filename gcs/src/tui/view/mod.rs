@@ -91,6 +91,32 @@ mod tests {
     use ratatui::Terminal;
     use ratatui::backend::TestBackend;
 
+    #[test]
+    fn non_finite_telemetry_draws_without_panicking() {
+        use cyb_protocol::dialect::{
+            ACTUATOR_OUTPUT_STATUS_DATA, CYB_TRAJECTORY_PROGRESS_DATA, CybTrajectoryState,
+        };
+        let mut app = hovering();
+        let at = app.now;
+        let mut actuator = [0.0f32; 32];
+        actuator[..4].copy_from_slice(&[f32::NAN, f32::INFINITY, -f32::INFINITY, 0.5]);
+        let a = ACTUATOR_OUTPUT_STATUS_DATA { time_usec: 99_000_000, active: 0b1111, actuator };
+        update(&mut app, fixture::incoming(cyb_protocol::MavMessage::ACTUATOR_OUTPUT_STATUS(a), at));
+        let p = CYB_TRAJECTORY_PROGRESS_DATA {
+            time_boot_ms: 99_000,
+            state: CybTrajectoryState::CYB_TRAJECTORY_STATE_ACTIVE,
+            time: f32::NAN,
+            duration: 10.0,
+            segment_count: 3,
+            ..Default::default()
+        };
+        update(&mut app, fixture::incoming(cyb_protocol::MavMessage::CYB_TRAJECTORY_PROGRESS(p), at));
+        let nan = [f32::NAN; 3];
+        update(&mut app, fixture::incoming(fixture::position(99_100, nan, nan), at));
+        let buf = screen(&app, 200, 60);
+        fixture::assert_shows(&buf, "4 Motors");
+    }
+
     fn screen(app: &App, width: u16, height: u16) -> Buffer {
         let mut terminal =
             Terminal::new(TestBackend::new(width, height)).expect("the test backend cannot fail");

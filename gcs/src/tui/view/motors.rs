@@ -55,7 +55,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             // Rotors at rest on the ground are not saturated.
             let color = if at_limit && app.flying() { Color::Red } else { Color::Green };
             LineGauge::default()
-                .ratio(f64::from(c).clamp(0.0, 1.0))
+                .ratio(super::chrome::unit_ratio(f64::from(c)))
                 .label(format!("{c:.2}"))
                 .filled_symbol("━")
                 .filled_style(Style::new().fg(color))

@@ -25,6 +25,11 @@ fn thinned(len: usize) -> impl Iterator<Item = usize> {
 fn polyline(painter: &mut Painter, points: impl Iterator<Item = (f64, (f64, f64), Color)>) {
     let mut previous: Option<(f64, (f64, f64))> = None;
     for (t, p, color) in points {
+        if !(t.is_finite() && p.0.is_finite() && p.1.is_finite()) {
+            // A sample without a position breaks the path instead of drawing to a corner.
+            previous = None;
+            continue;
+        }
         match previous {
             Some((t0, p0)) if (0.0..=GAP_S).contains(&(t - t0)) => {
                 Line::new(p0.0, p0.1, p.0, p.1, color).draw(painter);

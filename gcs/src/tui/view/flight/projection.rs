@@ -20,7 +20,7 @@ pub const MARGIN: f64 = 0.08;
 pub enum Projection {
     /// Seen from above: east right, north up.
     TopDown,
-    /// Seen from the west: north right, up up.
+    /// Seen from the east: north right, up up.
     Side,
 }
 
