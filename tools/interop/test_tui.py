@@ -99,3 +99,23 @@ def test_cyb_sim_arm_takeoff_retune_land_and_quit_clean():
         assert not left, f"the SITL child {left} was left running"
     finally:
         tmux("kill-server", check=False)
+
+
+def test_sigterm_to_cyb_sim_restores_the_terminal_and_stops_the_sitl():
+    tmux("new-session", "-d", "-s", SESSION, "-x", "160", "-y", "45",
+         f"{CYB} sim; echo CYB-EXITED rc=$?; sleep 60")
+    try:
+        pane = int(tmux("list-panes", "-t", SESSION, "-F", "#{pane_pid}").split()[0])
+        wait_screen("phase disarmed", 20, "the TUI on the simulated vehicle")
+        procs = descendants(pane)
+        cyb = [p for p, a in procs if a.split()[0] == str(CYB)]
+        children = sitls(pane)
+        assert len(cyb) == 1 and len(children) == 1, procs
+        subprocess.run(["kill", "-TERM", cyb[0]], check=True)
+        wait_screen("CYB-EXITED rc=0", 10, "cyb ends on SIGTERM")
+        assert "phase" not in screen(), "the terminal was not restored"
+        time.sleep(0.5)
+        left = [p for p in children if subprocess.run(["kill", "-0", p], capture_output=True).returncode == 0]
+        assert not left, f"the SITL child {left} was left running"
+    finally:
+        tmux("kill-server", check=False)
