@@ -1,28 +1,17 @@
 //! `cyb status`, and the vehicle snapshot other commands wait on.
 //!
-//! The phase is the one word a script needs:
-//!
-//! | phase | when |
-//! |---|---|
-//! | `failsafe` | the heartbeat's system status is CRITICAL or EMERGENCY |
-//! | `disarmed` | custom mode 0 |
-//! | `idle` | armed on the ground |
-//! | `takeoff` | taking off |
-//! | `hover` | holding a position in the air |
-//! | `trajectory` | flying the trajectory (or the transfer to its start) |
-//! | `landing` | landing, in the air |
-//! | `landed` | landing mode, on the ground (it disarms next) |
+//! The phase is the one word a script needs, by the rule of [`crate::client::phase`].
 
 use super::Global;
 use super::error::CliResult;
 use super::output::{Output, Tone};
 use super::session;
-use crate::client::link_stats::is_failsafe;
+use crate::client::phase;
 use crate::client::{Filter, LinkState, VehicleClient};
 use cyb_core::supervisor::FlightMode;
 use cyb_protocol::dialect::{
     COMMAND_LONG_DATA, CYB_CONTROLLER_STATUS_DATA, CYB_ESTIMATOR_STATUS_DATA, CYB_TRAJECTORY_PROGRESS_DATA,
-    EXTENDED_SYS_STATE_DATA, LOCAL_POSITION_NED_DATA, MavCmd, MavLandedState,
+    EXTENDED_SYS_STATE_DATA, LOCAL_POSITION_NED_DATA, MavCmd,
 };
 use cyb_protocol::{MavMessage, MessageData};
 use serde_json::json;
@@ -54,8 +43,7 @@ pub fn short_name(debug: impl std::fmt::Debug, prefix: &str) -> String {
 impl Snapshot {
     /// The flight mode, from the heartbeat's custom mode.
     pub fn mode(&self) -> Option<FlightMode> {
-        let h = self.link.heartbeat.as_ref()?;
-        FlightMode::ALL.get(h.data.custom_mode as usize).copied()
+        phase::mode(&self.link.heartbeat.as_ref()?.data)
     }
 
     /// The mode's name.
@@ -76,23 +64,10 @@ impl Snapshot {
         self.link.heartbeat.as_ref().is_some_and(|h| h.armed())
     }
 
-    /// The phase (module docs).
+    /// The phase ([`crate::client::phase`]).
     pub fn phase(&self) -> &'static str {
-        if self.link.heartbeat.as_ref().is_some_and(|h| is_failsafe(&h.data)) {
-            return "failsafe";
-        }
-        let on_ground =
-            self.ext.as_ref().is_some_and(|e| e.landed_state == MavLandedState::MAV_LANDED_STATE_ON_GROUND);
-        match self.mode() {
-            Some(FlightMode::Disarmed) => "disarmed",
-            Some(FlightMode::Idle) => "idle",
-            Some(FlightMode::Takeoff) => "takeoff",
-            Some(FlightMode::Hold) => "hover",
-            Some(FlightMode::Trajectory) => "trajectory",
-            Some(FlightMode::Land) if on_ground => "landed",
-            Some(FlightMode::Land) => "landing",
-            None => "unknown",
-        }
+        let h = self.link.heartbeat.as_ref().map(|h| &h.data);
+        phase::phase(h, self.ext.as_ref().map(|e| e.landed_state)).name()
     }
 
     /// The trajectory state's name (`none`, `loaded`, `active`, `finished`).

@@ -51,7 +51,8 @@ pub struct LinkState {
     pub target: Option<Target>,
     /// Its last heartbeat.
     pub heartbeat: Option<Heartbeat>,
-    /// Other vehicles heard (systems that sent an autopilot's heartbeat), not the target.
+    /// Other vehicles heard (systems that sent an autopilot's heartbeat, or anything from an
+    /// autopilot component), not the target.
     pub other_systems: BTreeSet<u32>,
     /// Distinct frames received from the target since connect.
     pub received: u64,

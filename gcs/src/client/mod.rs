@@ -14,6 +14,7 @@ pub mod commands;
 mod error;
 pub mod link_stats;
 pub mod params;
+pub mod phase;
 pub mod status_text;
 pub mod subscription;
 mod task;

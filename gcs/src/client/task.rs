@@ -24,6 +24,9 @@ use tokio::sync::{mpsc, oneshot, watch};
 /// The counts are published at most this often while frames arrive (and on every tick).
 const PUBLISH_INTERVAL: Duration = Duration::from_millis(20);
 
+/// `MAV_COMP_ID_AUTOPILOT1`.
+const AUTOPILOT_COMPONENT: u8 = 1;
+
 /// How often a heartbeat is asked for while no vehicle has been found.
 const ASK_INTERVAL: Duration = Duration::from_millis(200);
 
@@ -162,7 +165,10 @@ fn on_message(
         state.counting_since = Some(now);
         state.other_systems.remove(&header.system_id);
     }
-    let other_vehicle = matches!(message, MavMessage::HEARTBEAT(h) if is_vehicle(h));
+    // Another vehicle: its heartbeat says so, or it speaks as an autopilot (component 1), which
+    // its telemetry does hundreds of times a second, long before its next heartbeat.
+    let other_vehicle = header.component_id == AUTOPILOT_COMPONENT
+        || matches!(message, MavMessage::HEARTBEAT(h) if is_vehicle(h));
     let Some(target) = state.target.filter(|t| u32::from(t.system) == header.system_id) else {
         if other_vehicle {
             state.other_systems.insert(header.system_id);
