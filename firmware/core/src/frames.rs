@@ -93,6 +93,10 @@ impl<F: Frame> Vec3<F> {
     pub fn z(&self) -> f32 {
         self.v.z
     }
+    /// Squared Euclidean norm.
+    pub fn norm_squared(&self) -> f32 {
+        self.v.norm_squared()
+    }
     /// Euclidean norm.
     pub fn norm(&self) -> f32 {
         self.v.norm()

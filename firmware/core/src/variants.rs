@@ -91,12 +91,21 @@ kinds! {
     }
 }
 
-/// The outer controllers compiled in.
+/// The outer controllers compiled in (the MPCs keep their solver's fixed-size plan and
+/// linearisation, about 35 kB; the core has no heap, so the enum is as large as its largest variant
+/// on purpose).
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
 pub enum OuterVariant {
     /// See [`crate::control::outer::GeometricController`].
     #[cfg(feature = "outer-geometric")]
     Geometric(crate::control::outer::GeometricController),
+    /// MPCTC: [`crate::control::outer::MpcController`] with the contour cost.
+    #[cfg(feature = "outer-mpctc")]
+    Mpctc(crate::control::outer::MpcController),
+    /// The rigid-body NMPC: [`crate::control::outer::MpcController`] with the quadratic cost.
+    #[cfg(feature = "outer-nmpc")]
+    Nmpc(crate::control::outer::MpcController),
 }
 
 /// The inner controllers compiled in (INDI's sync filter and effectiveness make it the larger; the
@@ -128,35 +137,66 @@ pub enum EstimatorVariant {
 }
 
 impl OuterVariant {
-    /// An instance of `kind` whose geometric part (the controller itself, or a fallback it keeps)
-    /// uses `gains`, or `None` if it is not compiled in.
-    pub fn with_gains(
+    /// An instance of `kind` whose geometric part uses `gains` and whose MPC part uses `mpc`, or
+    /// `None` if it is not compiled in or refuses the tuning.
+    pub fn with_tuning(
         kind: OuterKind,
         vehicle: &VehicleParams,
         gains: crate::control::outer::GeometricGains,
+        mpc: &crate::control::outer::MpcTuning,
     ) -> Option<Self> {
-        let _ = (vehicle, gains);
+        let _ = (vehicle, gains, mpc);
         match kind {
             #[cfg(feature = "outer-geometric")]
             OuterKind::Geometric => Some(OuterVariant::Geometric(
                 crate::control::outer::GeometricController::new(*vehicle, gains),
             )),
+            #[cfg(feature = "outer-mpctc")]
+            OuterKind::Mpctc => crate::control::outer::MpcController::new(
+                *vehicle,
+                *mpc,
+                crate::control::mpc::PositionCost::Contour,
+            )
+            .ok()
+            .map(OuterVariant::Mpctc),
+            #[cfg(feature = "outer-nmpc")]
+            OuterKind::Nmpc => crate::control::outer::MpcController::new(
+                *vehicle,
+                *mpc,
+                crate::control::mpc::PositionCost::Quadratic,
+            )
+            .ok()
+            .map(OuterVariant::Nmpc),
+            #[allow(unreachable_patterns)] // every kind but the learned policy on a full build
             _ => None,
         }
     }
 
-    /// An instance of `kind` on the standard gains (`GeometricGains::default()`, whatever the inner
-    /// loop; the stack itself uses `GeometricGains::matched_to`), or `None` if it is not compiled in.
+    /// An instance of `kind` on the standard gains and tuning, or `None` if it is not compiled in.
     pub fn new(kind: OuterKind, vehicle: &VehicleParams) -> Option<Self> {
-        Self::with_gains(kind, vehicle, Default::default())
+        Self::with_tuning(kind, vehicle, Default::default(), &Default::default())
     }
-    /// Replaces the geometric gains (of the controller itself, or of a fallback it keeps), keeping
-    /// its state.
+    /// Replaces the geometric gains, keeping the controller's state (only the geometric controller
+    /// has them).
     pub fn set_geometric_gains(&mut self, gains: crate::control::outer::GeometricGains) {
         let _ = gains;
+        #[allow(irrefutable_let_patterns)]
+        #[cfg(feature = "outer-geometric")]
+        if let OuterVariant::Geometric(ref mut c) = *self {
+            c.set_gains(gains);
+        }
+    }
+    /// Applies an MPC tuning in place (only the MPCs have one); `Err` names the refused field and
+    /// nothing changes.
+    pub fn set_mpc_tuning(&mut self, mpc: &crate::control::outer::MpcTuning) -> Result<(), &'static str> {
+        let _ = mpc;
         match *self {
-            #[cfg(feature = "outer-geometric")]
-            OuterVariant::Geometric(ref mut c) => c.set_gains(gains),
+            #[cfg(feature = "outer-mpctc")]
+            OuterVariant::Mpctc(ref mut c) => c.set_tuning(*mpc),
+            #[cfg(feature = "outer-nmpc")]
+            OuterVariant::Nmpc(ref mut c) => c.set_tuning(*mpc),
+            #[allow(unreachable_patterns)]
+            _ => Ok(()),
         }
     }
     /// Which kind this is.
@@ -164,6 +204,10 @@ impl OuterVariant {
         match *self {
             #[cfg(feature = "outer-geometric")]
             OuterVariant::Geometric(_) => OuterKind::Geometric,
+            #[cfg(feature = "outer-mpctc")]
+            OuterVariant::Mpctc(_) => OuterKind::Mpctc,
+            #[cfg(feature = "outer-nmpc")]
+            OuterVariant::Nmpc(_) => OuterKind::Nmpc,
         }
     }
     /// The controller behind the trait.
@@ -171,6 +215,21 @@ impl OuterVariant {
         match *self {
             #[cfg(feature = "outer-geometric")]
             OuterVariant::Geometric(ref mut c) => c,
+            #[cfg(feature = "outer-mpctc")]
+            OuterVariant::Mpctc(ref mut c) => c,
+            #[cfg(feature = "outer-nmpc")]
+            OuterVariant::Nmpc(ref mut c) => c,
+        }
+    }
+    /// The controller behind the trait, read-only.
+    pub fn as_dyn(&self) -> &dyn OuterController {
+        match *self {
+            #[cfg(feature = "outer-geometric")]
+            OuterVariant::Geometric(ref c) => c,
+            #[cfg(feature = "outer-mpctc")]
+            OuterVariant::Mpctc(ref c) => c,
+            #[cfg(feature = "outer-nmpc")]
+            OuterVariant::Nmpc(ref c) => c,
         }
     }
 }
@@ -308,7 +367,8 @@ mod tests {
     #[test]
     fn names_resolve_and_missing_ones_say_so() {
         assert_eq!(OuterKind::from_name("geometric"), Ok(OuterKind::Geometric));
-        assert_eq!(OuterKind::from_name("mpctc"), Err(SelectError::NotCompiled));
+        assert_eq!(OuterKind::from_name("mpctc").is_ok(), cfg!(feature = "outer-mpctc"));
+        assert_eq!(OuterKind::from_name("nn"), Err(SelectError::NotCompiled));
         assert_eq!(EstimatorKind::from_name("eskf").is_ok(), cfg!(feature = "estimator-eskf"));
         assert_eq!(OuterKind::from_name("lqr"), Err(SelectError::Unknown));
         assert_eq!(InnerKind::from_name("pid"), Ok(InnerKind::Pid));

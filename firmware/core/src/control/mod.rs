@@ -3,4 +3,5 @@
 
 pub mod flatness;
 pub mod inner;
+pub mod mpc;
 pub mod outer;

@@ -1,6 +1,8 @@
 //! Outer and inner controller contracts.
 
 use super::allocation::SpinUp;
+use super::trajectory::Trajectory;
+use crate::control::mpc::SolveStatus;
 use crate::types::{
     ImuBias, ImuSample, Reference, RotorCommands, RotorFeedback, ThrustRates, VehicleState, Wrench,
 };
@@ -18,12 +20,50 @@ pub enum ControlFault {
     Overrun,
 }
 
+/// How an outer loop wants its reference sampled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReferenceSampling {
+    /// By the clock ([`crate::sampling::TimeSampler`]).
+    Time,
+    /// By the nearest point of the path ([`crate::sampling::SpatialSampler`]).
+    Spatial,
+}
+
+/// What a solver-based outer loop reports of its last update.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OuterDiagnostics {
+    /// Solver iterations.
+    pub iterations: u8,
+    /// KKT residual.
+    pub kkt: f32,
+    /// Cost of the plan.
+    pub cost: f32,
+    /// How the solve ended.
+    pub status: SolveStatus,
+    /// The solve time the controller assumes (its configured delay) [µs].
+    pub solve_time_us: u32,
+}
+
 /// Outer loop: state + reference → collective thrust and body rates.
 pub trait OuterController {
-    /// One control step.
-    fn update(&mut self, state: &VehicleState, reference: &Reference) -> Result<ThrustRates, ControlFault>;
+    /// One control step. `reference` is the sampled point; `plan` is the trajectory it was sampled
+    /// from, for controllers that look ahead along it.
+    fn update(
+        &mut self,
+        state: &VehicleState,
+        reference: &Reference,
+        plan: &dyn Trajectory,
+    ) -> Result<ThrustRates, ControlFault>;
     /// Forgets integrators and warm starts (on arming and on a controller switch).
     fn reset(&mut self);
+    /// How the reference should be sampled.
+    fn sampling(&self) -> ReferenceSampling {
+        ReferenceSampling::Time
+    }
+    /// The last update's solver figures, for controllers with a solver.
+    fn diagnostics(&self) -> Option<OuterDiagnostics> {
+        None
+    }
 }
 
 /// What the inner loop may read besides the estimate.

@@ -14,6 +14,9 @@ mod estimator;
 mod trajectory;
 
 pub use allocation::{Allocated, Allocation, SpinUp};
-pub use controller::{ControlFault, InnerController, InnerInputs, InnerOutput, OuterController};
+pub use controller::{
+    ControlFault, InnerController, InnerInputs, InnerOutput, OuterController, OuterDiagnostics,
+    ReferenceSampling,
+};
 pub use estimator::{Estimator, UpdateOutcome};
 pub use trajectory::{Sampler, Trajectory};

@@ -2,10 +2,13 @@
 
 use super::counters::{StackCounters, bump, fault_index};
 use crate::allocation::{AllocationError, WlsAllocation, WlsConfig};
-use crate::control::outer::GeometricGains;
+use crate::control::outer::{GeometricGains, MpcTuning};
 use crate::frames::Vec3;
-use crate::graph::{Allocation, InnerInputs, InnerOutput, Sampler, Trajectory, UpdateOutcome};
-use crate::sampling::TimeSampler;
+use crate::graph::{
+    Allocation, InnerInputs, InnerOutput, OuterDiagnostics, ReferenceSampling, Sampler, Trajectory,
+    UpdateOutcome,
+};
+use crate::sampling::{SpatialSampler, SpatialSamplerConfig, TimeSampler};
 use crate::supervisor::{
     ArmRefusal, CommandRefusal, FlightMode, PlanLimits, Supervisor, SupervisorConfig, plans,
 };
@@ -24,8 +27,18 @@ use crate::vehicle::VehicleParams;
 /// Loop rates and supervisor thresholds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StackConfig {
-    /// Outer-loop rate [Hz].
+    /// Outer-loop rate of the geometric controller [Hz].
     pub outer_rate_hz: f32,
+    /// Outer-loop rate of the MPCs [Hz] (one solve per tick).
+    pub mpc_rate_hz: f32,
+    /// Tuning of the MPC outer loops.
+    pub mpc: MpcTuning,
+    /// Hold each MPC command back by its solve time ([`MpcTuning::solve_delay_us`]) before it takes
+    /// effect. On the board the solve itself takes that long; SITL solves in no simulated time, so
+    /// it turns this on to match the board's timing.
+    pub emulate_solve_delay: bool,
+    /// Bounds of the spatial sampler MPCTC flies uploaded trajectories on.
+    pub spatial_sampler: SpatialSamplerConfig,
     /// Inner-loop rate [Hz].
     pub inner_rate_hz: f32,
     /// Oldest estimate the controllers may fly on [s]; past it the stack stops the motors.
@@ -45,6 +58,10 @@ impl Default for StackConfig {
     fn default() -> Self {
         Self {
             outer_rate_hz: 250.0,
+            mpc_rate_hz: 100.0,
+            mpc: MpcTuning::default(),
+            emulate_solve_delay: false,
+            spatial_sampler: SpatialSamplerConfig::default(),
             inner_rate_hz: 1000.0,
             estimate_timeout_s: 0.1,
             supervisor: SupervisorConfig::default(),
@@ -60,6 +77,14 @@ impl StackConfig {
     /// to the inner loop.
     pub fn geometric_gains_for(&self, inner: InnerKind) -> GeometricGains {
         self.geometric_gains.unwrap_or_else(|| GeometricGains::matched_to(inner))
+    }
+
+    /// The outer-loop period for `outer`.
+    pub fn outer_period_for(&self, outer: OuterKind) -> DurationUs {
+        match outer {
+            OuterKind::Mpctc | OuterKind::Nmpc => DurationUs::from_rate_hz(self.mpc_rate_hz),
+            _ => DurationUs::from_rate_hz(self.outer_rate_hz),
+        }
     }
 }
 
@@ -140,6 +165,10 @@ pub struct FlightStack {
     inner: InnerVariant,
     allocation: WlsAllocation,
     sampler: TimeSampler,
+    /// The spatial sampler, for outer loops that ask for it on the loaded trajectory.
+    spatial: SpatialSampler,
+    /// An outer command waiting for its emulated solve time, and when it takes effect.
+    pending: Option<(TimeUs, ThrustRates)>,
     /// The uploaded trajectory, flown in `Trajectory` mode.
     loaded: Option<PiecewisePolynomial>,
     /// The plan the vehicle made itself for the current mode.
@@ -173,8 +202,13 @@ impl FlightStack {
         selection: Selection,
     ) -> Result<Self, StackError> {
         let gains = config.geometric_gains_for(selection.inner);
-        let outer = OuterVariant::with_gains(selection.outer, &vehicle, gains)
-            .ok_or(StackError::NotCompiled(selection.outer.name()))?;
+        let outer = OuterVariant::with_tuning(selection.outer, &vehicle, gains, &config.mpc).ok_or(
+            if selection.outer.is_compiled() {
+                StackError::Refused(selection.outer.name())
+            } else {
+                StackError::NotCompiled(selection.outer.name())
+            },
+        )?;
         let inner = InnerVariant::with_tuning(selection.inner, &vehicle, config.inner_rate_hz, &config.inner)
             .ok_or_else(|| {
                 if selection.inner.is_compiled() {
@@ -187,7 +221,7 @@ impl FlightStack {
             .ok_or(StackError::NotCompiled(selection.estimator.name()))?;
         let allocation = WlsAllocation::new(&vehicle, config.allocation).map_err(StackError::Allocation)?;
         // The geometric controller is the safe fallback whenever it is compiled in.
-        let fallback = OuterVariant::with_gains(OuterKind::Geometric, &vehicle, gains);
+        let fallback = OuterVariant::with_tuning(OuterKind::Geometric, &vehicle, gains, &config.mpc);
         Ok(Self {
             vehicle,
             config,
@@ -197,6 +231,8 @@ impl FlightStack {
             inner,
             allocation,
             sampler: TimeSampler::default(),
+            spatial: SpatialSampler::new(config.spatial_sampler, TimeUs::ZERO),
+            pending: None,
             loaded: None,
             onboard: PiecewisePolynomial::new(),
             active: ActivePlan::None,
@@ -204,7 +240,7 @@ impl FlightStack {
             plan_end: FlatOutput::default(),
             loaded_finished: false,
             supervisor: Supervisor::new(config.supervisor),
-            outer_period: DurationUs::from_rate_hz(config.outer_rate_hz),
+            outer_period: config.outer_period_for(selection.outer),
             inner_period: DurationUs::from_rate_hz(config.inner_rate_hz),
             next_outer: TimeUs::ZERO,
             next_inner: TimeUs::ZERO,
@@ -330,6 +366,7 @@ impl FlightStack {
         self.active = active;
         self.after_onboard = after;
         self.sampler.restart(now);
+        self.spatial.restart(now);
         self.next_outer = self.next_outer.min(now);
         self.supervisor.enter(mode, now);
     }
@@ -438,14 +475,20 @@ impl FlightStack {
         self.begin_onboard(now, FlightMode::Land, plan, AfterOnboard::Stay)
     }
 
-    /// Live tuning, applied between ticks: the geometric gains, the inner loops' tunings, the
-    /// allocation's weights, the supervisor's thresholds and the estimate timeout. Rates and the
+    /// Live tuning, applied between ticks: the geometric gains, the MPC tuning (before the next
+    /// solve), the inner loops' tunings, the allocation's weights, the supervisor's thresholds and
+    /// the estimate timeout. Rates and the
     /// selection are not changed here (see [`FlightStack::select`]). Controllers keep their state.
     /// On `Err` (the allocation or the inner loop refused its tuning; the field is named) nothing
     /// changed.
     pub fn retune(&mut self, config: &StackConfig) -> Result<(), &'static str> {
         config.allocation.validate().map_err(|e| e.field)?;
+        // Checked on a copy first, so a refusal leaves the flying controller untouched.
+        let mut outer = self.outer.clone();
+        outer.set_mpc_tuning(&config.mpc)?;
         self.inner.retune(&config.inner)?;
+        self.outer = outer;
+        self.config.mpc = config.mpc;
         // Validated above, so this cannot fail.
         let _ = self.allocation.set_config(config.allocation);
         self.config.allocation = config.allocation;
@@ -487,17 +530,28 @@ impl FlightStack {
         let new_outer = if outer == self.outer.kind() {
             None
         } else {
-            Some(
-                OuterVariant::with_gains(outer, &self.vehicle, gains)
-                    .ok_or(StackError::NotCompiled(outer.name()))?,
-            )
+            Some(OuterVariant::with_tuning(outer, &self.vehicle, gains, &self.config.mpc).ok_or(
+                if outer.is_compiled() {
+                    StackError::Refused(outer.name())
+                } else {
+                    StackError::NotCompiled(outer.name())
+                },
+            )?)
         };
         if let Some(v) = new_inner {
             self.inner = v;
         }
-        if let Some(v) = new_outer {
-            self.outer = v;
+        let was = self.outer.as_dyn().sampling();
+        match new_outer {
+            Some(v) => {
+                self.outer = v;
+                self.outer_period = self.config.outer_period_for(outer);
+                self.pending = None;
+            }
+            // Selecting the flying controller again restarts it: an MPC that gave up flies again.
+            None => self.outer.as_dyn_mut().reset(),
         }
+        self.keep_progress(was);
         self.outer.set_geometric_gains(gains);
         if let Some(f) = self.fallback.as_mut() {
             f.set_geometric_gains(gains);
@@ -563,6 +617,12 @@ impl FlightStack {
             self.run_outer(now, &state);
             self.next_outer = advance(self.next_outer, self.outer_period, now);
         }
+        if let Some((ready, cmd)) = self.pending
+            && now >= ready
+        {
+            self.thrust_rates = cmd;
+            self.pending = None;
+        }
         if now >= self.next_inner {
             self.run_inner(now, &state);
             self.next_inner = advance(self.next_inner, self.inner_period, now);
@@ -603,7 +663,13 @@ impl FlightStack {
             return;
         };
         let duration_s = traj.duration_s();
-        self.reference = self.sampler.sample(traj, now, state);
+        let spatial =
+            self.active == ActivePlan::Loaded && self.outer.as_dyn().sampling() == ReferenceSampling::Spatial;
+        self.reference = if spatial {
+            self.spatial.sample(traj, now, state)
+        } else {
+            self.sampler.sample(traj, now, state)
+        };
         bump(&mut self.counters.outer_ticks);
 
         let done = self.reference.trajectory_time_s >= duration_s;
@@ -628,13 +694,34 @@ impl FlightStack {
             let _ = self.begin_onboard(now, FlightMode::Hold, plans::hold(&end), AfterOnboard::Stay);
         }
 
-        match self.outer.as_dyn_mut().update(state, &self.reference) {
-            Ok(cmd) => self.thrust_rates = cmd,
+        let Some(plan) = plan_of(self.active, &self.onboard, &self.loaded) else {
+            return;
+        };
+        match self.outer.as_dyn_mut().update(state, &self.reference, plan) {
+            Ok(cmd) => {
+                let delay = match self.outer.kind() {
+                    OuterKind::Mpctc | OuterKind::Nmpc if self.config.emulate_solve_delay => {
+                        self.config.mpc.solve_delay_us
+                    }
+                    _ => 0,
+                };
+                if delay == 0 {
+                    self.thrust_rates = cmd;
+                } else {
+                    // A command still waiting when the next is ready is late already: it flies now.
+                    if let Some((_, late)) = self.pending.take() {
+                        self.thrust_rates = late;
+                    }
+                    self.pending = Some((now + DurationUs(i64::from(delay)), cmd));
+                }
+            }
             Err(fault) => {
                 bump(&mut self.counters.outer_faults[fault_index(fault)]);
                 bump(&mut self.counters.outer_fallbacks);
+                self.pending = None;
+                let reference = &self.reference;
                 let fb =
-                    self.fallback.as_mut().and_then(|f| f.as_dyn_mut().update(state, &self.reference).ok());
+                    self.fallback.as_mut().and_then(|f| f.as_dyn_mut().update(state, reference, plan).ok());
                 self.thrust_rates = fb.unwrap_or_else(|| level_hover(&self.vehicle, state, now));
             }
         }
@@ -682,6 +769,31 @@ impl FlightStack {
         }
         self.commands = allocated.commands;
         self.commands.time = now;
+    }
+
+    /// After a switch between samplers, the new one continues from the old one's progress.
+    fn keep_progress(&mut self, was: ReferenceSampling) {
+        let now = self.reference.time;
+        let progress = self.reference.trajectory_time_s;
+        match (was, self.outer.as_dyn().sampling()) {
+            (ReferenceSampling::Time, ReferenceSampling::Spatial) => {
+                self.spatial.resume(self.sampler.start(), progress)
+            }
+            (ReferenceSampling::Spatial, ReferenceSampling::Time) => {
+                let lag_us = (progress.max(0.0) * 1e6) as u64;
+                self.sampler.restart(TimeUs(now.0.saturating_sub(lag_us)));
+            }
+            _ => {}
+        }
+    }
+
+    /// The outer loop's solver figures, for loops with a solver.
+    pub fn outer_diagnostics(&self) -> Option<OuterDiagnostics> {
+        self.outer.as_dyn().diagnostics()
+    }
+    /// The outer loop in use.
+    pub fn outer(&self) -> &OuterVariant {
+        &self.outer
     }
 
     /// The current flight mode.

@@ -18,7 +18,7 @@
 use super::GeometricGains;
 use crate::control::flatness::{MIN_THRUST_ACCEL_MPS2, attitude_from_thrust_axis, flat_to_attitude};
 use crate::frames::{Body, Vec3, World};
-use crate::graph::{ControlFault, OuterController};
+use crate::graph::{ControlFault, OuterController, Trajectory};
 use crate::types::{Reference, ThrustRates, VehicleState};
 use crate::vehicle::{GRAVITY_MPS2, VehicleParams};
 use nalgebra::Vector3;
@@ -87,7 +87,12 @@ impl GeometricController {
 }
 
 impl OuterController for GeometricController {
-    fn update(&mut self, state: &VehicleState, reference: &Reference) -> Result<ThrustRates, ControlFault> {
+    fn update(
+        &mut self,
+        state: &VehicleState,
+        reference: &Reference,
+        _plan: &dyn Trajectory,
+    ) -> Result<ThrustRates, ControlFault> {
         if !state.is_finite() || !reference.flat.is_finite() {
             return Err(ControlFault::NonFiniteInput);
         }
@@ -173,6 +178,10 @@ impl OuterController for GeometricController {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trajectory::PiecewisePolynomial;
+
+    /// The geometric law never looks ahead; any plan will do.
+    static NO_PLAN: PiecewisePolynomial = PiecewisePolynomial::new();
     use crate::frames::Attitude;
     use crate::types::FlatOutput;
     use approx::assert_relative_eq;
@@ -185,7 +194,7 @@ mod tests {
     fn hover_on_reference_commands_weight_and_no_rates() {
         let mut c = GeometricController::new(VehicleParams::reference(), GeometricGains::default());
         let r = Reference { flat: FlatOutput::hover(Vec3::new(0.0, 0.0, 1.0), 0.0), ..Reference::default() };
-        let out = c.update(&hover_state(), &r).unwrap();
+        let out = c.update(&hover_state(), &r, &NO_PLAN).unwrap();
         assert_relative_eq!(out.collective_thrust_n, 0.6 * GRAVITY_MPS2, epsilon = 1e-4);
         assert!(out.body_rate_radps.norm() < 1e-5);
     }
@@ -198,7 +207,7 @@ mod tests {
         let mut s = hover_state();
         s.position_m = Vec3::new(1.0, 0.0, 1.0);
         let r = Reference { flat: FlatOutput::hover(Vec3::new(0.0, 0.0, 1.0), 0.0), ..Reference::default() };
-        let out = c.update(&s, &r).unwrap();
+        let out = c.update(&s, &r, &NO_PLAN).unwrap();
         assert!(out.body_rate_radps.y() < -0.1, "{:?}", out.body_rate_radps);
         assert!(out.body_rate_radps.x().abs() < 1e-4);
     }
@@ -211,16 +220,18 @@ mod tests {
         let mut flat = FlatOutput::hover(Vec3::new(0.0, 0.0, 1.0), 0.0);
         flat.jerk_mps3 = Vec3::new(0.0, 0.0, 10.0);
         let r = Reference { flat, ..Reference::default() };
-        let off = GeometricController::new(vehicle, GeometricGains::default()).update(&hover_state(), &r);
+        let off =
+            GeometricController::new(vehicle, GeometricGains::default()).update(&hover_state(), &r, &NO_PLAN);
         let gains = GeometricGains { thrust_lag_compensation: 1.0, ..GeometricGains::default() };
-        let on = GeometricController::new(vehicle, gains).update(&hover_state(), &r);
+        let on = GeometricController::new(vehicle, gains).update(&hover_state(), &r, &NO_PLAN);
         let lead = on.unwrap().collective_thrust_n - off.unwrap().collective_thrust_n;
         assert_relative_eq!(lead, vehicle.mass_kg * vehicle.motor.time_constant_s * 10.0, epsilon = 1e-4);
         // A horizontal jerk at hover turns the thrust but does not change its size: no lead.
         flat.jerk_mps3 = Vec3::new(10.0, -5.0, 0.0);
         let r = Reference { flat, ..Reference::default() };
-        let off = GeometricController::new(vehicle, GeometricGains::default()).update(&hover_state(), &r);
-        let on = GeometricController::new(vehicle, gains).update(&hover_state(), &r);
+        let off =
+            GeometricController::new(vehicle, GeometricGains::default()).update(&hover_state(), &r, &NO_PLAN);
+        let on = GeometricController::new(vehicle, gains).update(&hover_state(), &r, &NO_PLAN);
         let lead = on.unwrap().collective_thrust_n - off.unwrap().collective_thrust_n;
         assert!(lead.abs() < 1e-5, "{lead}");
     }
@@ -242,6 +253,6 @@ mod tests {
             0.0,
             0.0,
         )));
-        assert_eq!(c.update(&s, &Reference::default()), Err(ControlFault::NonFiniteInput));
+        assert_eq!(c.update(&s, &Reference::default(), &NO_PLAN), Err(ControlFault::NonFiniteInput));
     }
 }

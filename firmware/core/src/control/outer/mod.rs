@@ -4,7 +4,13 @@
 mod geometric;
 
 mod geometric_gains;
+#[cfg(any(feature = "outer-mpctc", feature = "outer-nmpc"))]
+mod mpc_controller;
+mod mpc_tuning;
 
 #[cfg(feature = "outer-geometric")]
 pub use geometric::GeometricController;
 pub use geometric_gains::GeometricGains;
+#[cfg(any(feature = "outer-mpctc", feature = "outer-nmpc"))]
+pub use mpc_controller::{MPC_DT_S, MpcController};
+pub use mpc_tuning::MpcTuning;

@@ -1,0 +1,46 @@
+//! Tuning of the MPC outer loops (always compiled: the stack's configuration carries it, whichever
+//! outer loops are built in). Every field is a run-time parameter (`MPC_*`), applied between solves.
+
+use crate::control::mpc::TrackingWeights;
+
+/// Tuning shared by MPCTC and the rigid-body NMPC.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MpcTuning {
+    /// Cost weights (the NMPC's quadratic cost uses `contour` in every direction and ignores `lag`).
+    pub weights: TrackingWeights,
+    /// Stages, `1 ..= MAX_HORIZON`.
+    pub horizon: usize,
+    /// Gauss–Newton iterations per solve (1: real-time iteration).
+    pub iterations: u8,
+    /// Initial regularisation of the backward sweep.
+    pub regularization: f32,
+    /// Weight of the cubic input-bound penalty.
+    pub bound_penalty: f32,
+    /// Predict with the rotor and body drag.
+    pub drag: bool,
+    /// Consecutive failed solves after which the geometric fallback takes over (until the
+    /// controller is selected again or the vehicle re-arms).
+    pub failure_limit: u8,
+    /// The time a solve takes on the board [µs]: the initial state is predicted over it with the
+    /// command in force, and in SITL the command takes effect only after it.
+    pub solve_delay_us: u32,
+    /// Scale of the collective's motor-lag lead (1 = the vehicle's motor time constant): the
+    /// command leads the plan's thrust by `c τ_m` along its slope, as the geometric controller's.
+    pub thrust_lag_compensation: f32,
+}
+
+impl Default for MpcTuning {
+    fn default() -> Self {
+        Self {
+            weights: TrackingWeights::default(),
+            horizon: 20,
+            iterations: 1,
+            regularization: 1e-6,
+            bound_penalty: 1000.0,
+            drag: true,
+            failure_limit: 3,
+            solve_delay_us: 0,
+            thrust_lag_compensation: 1.0,
+        }
+    }
+}
