@@ -2,6 +2,7 @@
 //! per-flight metrics.
 
 pub mod lossy;
+pub mod mpc_instances;
 pub mod paper;
 
 use std::path::{Path, PathBuf};

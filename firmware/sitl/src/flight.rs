@@ -5,13 +5,14 @@ use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
 use crate::report::{EstimationSummary, EstimatorReport, FlightReport, IndiReport, PlantErrorsReport};
 use crate::sensor_feed::{SensorFeed, feed_truth};
 use crate::truth_noise::{TruthNoise, TruthPerturber};
+use cyb_core::control::outer::MpcProblem;
 use cyb_core::estimation::{Eskf, EskfConfig};
 use cyb_core::graph::Trajectory;
 use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
 use cyb_core::types::Odometry;
-use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind};
+use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind, OuterVariant};
 use cyb_missions::{Environment, FlightPlan, FlightPlanOptions, Mission};
 use cyb_sim::{PlantErrors, SensorsConfig, SimConfig, Simulator};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -49,6 +50,9 @@ pub struct FlightOptions {
     pub truth_noise: TruthNoise,
     /// Record the true and estimated state every physics step (for replay tests and logs).
     pub record_trace: bool,
+    /// Record every this many MPC solves while the mission trajectory flies (0: none), for the
+    /// solver benchmarks' problem instances.
+    pub record_mpc_every: u32,
 }
 
 impl Default for FlightOptions {
@@ -71,6 +75,7 @@ impl Default for FlightOptions {
             eskf: EskfConfig::default(),
             truth_noise: TruthNoise::default(),
             record_trace: false,
+            record_mpc_every: 0,
         }
     }
 }
@@ -118,6 +123,8 @@ pub struct FlightOutcome {
     pub report: FlightReport,
     /// The per-step trace (empty unless [`FlightOptions::record_trace`]).
     pub trace: Vec<TraceSample>,
+    /// MPC problems as posed in flight (empty unless [`FlightOptions::record_mpc_every`]).
+    pub mpc_problems: Vec<MpcProblem>,
 }
 
 /// Why a flight could not start.
@@ -211,6 +218,8 @@ pub fn fly(
     let mut est_errors_before = EstimationErrors::default();
     let mut est_errors_after = EstimationErrors::default();
     let mut step: u64 = 0;
+    let mut mpc_problems = Vec::new();
+    let mut last_solves = 0u32;
 
     let wall = Instant::now();
     loop {
@@ -229,6 +238,16 @@ pub fn fly(
             }
         }
         let commands = stack.tick(now);
+        if options.record_mpc_every > 0
+            && stack.mode() == FlightMode::Trajectory
+            && let Some(p) = mpc_problem(&stack)
+            && p.solves != last_solves
+        {
+            last_solves = p.solves;
+            if p.solves.is_multiple_of(options.record_mpc_every) {
+                mpc_problems.push(*p);
+            }
+        }
         // Estimate and truth are both taken at `now`, before the physics step.
         let est = stack.state();
         let true_position_m = sim.truth_f64().position_m;
@@ -360,7 +379,15 @@ pub fn fly(
         inner_fallbacks: stack.counters().inner_fallbacks,
         saturated_allocations: stack.counters().saturated_allocations,
     };
-    Ok(FlightOutcome { report, trace })
+    Ok(FlightOutcome { report, trace, mpc_problems })
+}
+
+/// The MPC outer loop's last problem, when an MPC flies.
+fn mpc_problem(stack: &FlightStack) -> Option<&MpcProblem> {
+    match stack.outer() {
+        OuterVariant::Mpctc(c) | OuterVariant::Nmpc(c) => Some(c.problem()),
+        _ => None,
+    }
 }
 
 /// Passes one position fix through the fault injector to the stack.

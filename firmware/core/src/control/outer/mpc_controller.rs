@@ -19,13 +19,28 @@ use crate::control::flatness::flat_to_attitude;
 use crate::control::mpc::layout::{attitude_wxyz, pack_state, unpack_input};
 use crate::control::mpc::{
     InputBounds, InputVec, MAX_HORIZON, PositionCost, QuadrotorModel, Rk4Quadrotor, SolveReport, SolveStatus,
-    Solver, SolverSettings, StageReference, TrackingCost,
+    Solver, SolverSettings, StageReference, StateVec, TrackingCost,
 };
 use crate::frames::{Attitude, Body, Vec3};
 use crate::graph::{ControlFault, OuterController, OuterDiagnostics, ReferenceSampling, Trajectory};
 use crate::time::TimeUs;
 use crate::types::{FlatOutput, Reference, ThrustRates, VehicleState};
 use crate::vehicle::{GRAVITY_MPS2, VehicleParams};
+
+/// One solve's problem as it was posed: what a benchmark needs to pose it again.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MpcProblem {
+    /// The initial state (after the delay prediction).
+    pub x0: StateVec,
+    /// Stages solved.
+    pub horizon: usize,
+    /// The references of stages `0 ..= horizon`.
+    pub references: [StageReference; MAX_HORIZON + 1],
+    /// The warm start the solve began from.
+    pub warm_inputs: [InputVec; MAX_HORIZON],
+    /// Solves so far (this one included).
+    pub solves: u32,
+}
 
 /// The MPC outer loop.
 #[derive(Clone, Debug)]
@@ -40,6 +55,7 @@ pub struct MpcController {
     failures: u8,
     latched: Option<ControlFault>,
     report: SolveReport,
+    problem: MpcProblem,
 }
 
 /// Stage length of both MPC loops [s].
@@ -65,6 +81,13 @@ impl MpcController {
             failures: 0,
             latched: None,
             report: SolveReport::default(),
+            problem: MpcProblem {
+                x0: StateVec::zeros(),
+                horizon: tuning.horizon,
+                references: [StageReference::default(); MAX_HORIZON + 1],
+                warm_inputs: [InputVec::zeros(); MAX_HORIZON],
+                solves: 0,
+            },
         })
     }
 
@@ -95,6 +118,14 @@ impl MpcController {
     /// The cost with the last references.
     pub fn cost(&self) -> &TrackingCost<MAX_HORIZON> {
         &self.cost
+    }
+    /// The last solve's problem.
+    pub fn problem(&self) -> &MpcProblem {
+        &self.problem
+    }
+    /// The model the solver predicts with.
+    pub fn dynamics(&self) -> &Rk4Quadrotor {
+        &self.dynamics
     }
     /// The fault latched, if the controller has given up.
     pub fn latched_fault(&self) -> Option<ControlFault> {
@@ -199,6 +230,13 @@ impl OuterController for MpcController {
         if delay_s > 0.0 {
             x0 = self.dynamics.step_for(&x0, &self.last_command, delay_s);
         }
+        self.problem = MpcProblem {
+            x0,
+            horizon: h,
+            references: refs,
+            warm_inputs: self.solver.solution().u,
+            solves: self.problem.solves.wrapping_add(1),
+        };
         self.report = self.solver.solve(&x0, &self.dynamics, &self.cost);
         if self.report.status.is_usable() {
             self.failures = 0;
