@@ -8,7 +8,8 @@ use crate::table::ParamId as P;
 use cyb_core::allocation::{WlsConfig, WlsConfigError};
 use cyb_core::control::inner::indi::IndiConfigError;
 use cyb_core::control::inner::{IndiConfig, PidGains};
-use cyb_core::control::outer::GeometricGains;
+use cyb_core::control::mpc::TrackingWeights;
+use cyb_core::control::outer::{GeometricGains, MpcTuning};
 use cyb_core::estimation::EskfConfig;
 use cyb_core::estimation::eskf::{
     AlignmentConfig, BaroConfig, GateConfig, HealthConfig, MagConfig, OdometryNoiseFloor, ProcessNoise,
@@ -101,6 +102,40 @@ impl ParamSnapshot {
         self.configured_geometric_gains().unwrap_or_else(|| GeometricGains::matched_to(inner))
     }
 
+    /// The MPC cost weights (`MPC_W_*` except `MPC_W_BOUND`); `MPC_W_RATE_XY` sets both the roll- and
+    /// the pitch-rate weight. A field the table does not hold keeps its default.
+    // Field by field, as in `supervisor_config`: the MPC's tuning still grows.
+    #[allow(clippy::field_reassign_with_default)]
+    pub fn mpc_weights(&self) -> TrackingWeights {
+        let mut w = TrackingWeights::default();
+        w.contour = self.get(P::MpcWContour);
+        w.lag = self.get(P::MpcWLag);
+        w.velocity = self.get(P::MpcWVel);
+        w.tilt = self.get(P::MpcWTilt);
+        w.yaw = self.get(P::MpcWYaw);
+        w.thrust = self.get(P::MpcWThrust);
+        w.rate = self.vector_xy_z(P::MpcWRateXy, P::MpcWRateZ);
+        w.terminal_scale = self.get(P::MpcWTerminal);
+        w
+    }
+
+    /// The tuning of both MPC outer loops (`MPC_*`); a field the table does not hold keeps its
+    /// value in `MpcTuning::default()`. Every value in range is one the MPCs accept.
+    #[allow(clippy::field_reassign_with_default)]
+    pub fn mpc_tuning(&self) -> MpcTuning {
+        let mut t = MpcTuning::default();
+        t.weights = self.mpc_weights();
+        t.horizon = self.get_i32(P::MpcHorizon) as usize;
+        t.iterations = self.get_i32(P::MpcIter) as u8;
+        t.regularization = self.get(P::MpcReg);
+        t.bound_penalty = self.get(P::MpcWBound);
+        t.drag = self.get_bool(P::MpcDrag);
+        t.failure_limit = self.get_i32(P::MpcFailLimit) as u8;
+        t.solve_delay_us = self.get_i32(P::MpcSolveUs) as u32;
+        t.thrust_lag_compensation = self.get(P::MpcThrLagComp);
+        t
+    }
+
     /// The ESKF configuration: the table's fields (`EKF_*`), the rest `EskfConfig::default()`.
     pub fn eskf_config(&self) -> EskfConfig {
         let base = EskfConfig::default();
@@ -181,15 +216,23 @@ impl ParamSnapshot {
         config
     }
 
-    /// The stack configuration: loop rates, estimate timeout, supervisor, geometric gains, the
-    /// inner loops' tuning and the allocation (what `FlightStack::new` and `FlightStack::retune`
-    /// take); a field the table does not hold keeps its default. Fails where
-    /// [`indi_config`](Self::indi_config) or [`wls_config`](Self::wls_config) does.
-    // Field by field, as in `supervisor_config`.
-    #[allow(clippy::field_reassign_with_default)]
+    /// The stack configuration: loop rates, estimate timeout, supervisor, geometric gains, the MPC
+    /// tuning, the inner loops' tuning and the allocation (what `FlightStack::new` and
+    /// `FlightStack::retune` take); a field the table does not hold keeps its default
+    /// (`emulate_solve_delay`, `spatial_sampler`). Fails where [`indi_config`](Self::indi_config)
+    /// or [`wls_config`](Self::wls_config) does.
     pub fn stack_config(&self) -> Result<StackConfig, Conflict> {
-        let mut config = StackConfig::default();
+        self.stack_config_over(StackConfig::default())
+    }
+
+    /// [`stack_config`](Self::stack_config) over `base` instead of `StackConfig::default()`: every
+    /// field the table holds is the table's, every other field `base`'s (a host's own settings,
+    /// e.g. the SITL's `emulate_solve_delay`).
+    pub fn stack_config_over(&self, base: StackConfig) -> Result<StackConfig, Conflict> {
+        let mut config = base;
         config.outer_rate_hz = self.get(P::LoopOuterHz);
+        config.mpc_rate_hz = self.get(P::LoopMpcHz);
+        config.mpc = self.mpc_tuning();
         config.inner_rate_hz = self.get(P::LoopInnerHz);
         config.estimate_timeout_s = self.get(P::FsEstTimeout);
         config.supervisor = self.supervisor_config();
@@ -243,7 +286,8 @@ mod tests {
     use crate::{ParamId as P, ParamTable};
     use cyb_core::allocation::WlsConfig;
     use cyb_core::control::inner::{IndiConfig, PidGains};
-    use cyb_core::control::outer::GeometricGains;
+    use cyb_core::control::mpc::{MAX_HORIZON, SolverSettings, TrackingWeights};
+    use cyb_core::control::outer::{GeometricGains, MpcTuning};
     use cyb_core::estimation::EskfConfig;
     use cyb_core::estimation::eskf::Gate;
     use cyb_core::scheduler::StackConfig;
@@ -265,6 +309,10 @@ mod tests {
         assert_eq!(snap.eskf_config(), EskfConfig::default());
         assert_eq!(snap.wls_config(), Ok(WlsConfig::default()));
         assert_eq!(snap.stack_config(), Ok(stack));
+        assert_eq!(snap.mpc_tuning(), MpcTuning::default());
+        assert_eq!(snap.mpc_weights(), TrackingWeights::default());
+        assert_eq!(snap.stack_config().map(|s| s.mpc), Ok(MpcTuning::default()));
+        assert_eq!(snap.stack_config().map(|s| s.mpc_rate_hz), Ok(StackConfig::default().mpc_rate_hz));
         assert_eq!(snap.supervisor_config(), SupervisorConfig::default());
         assert_eq!(snap.outer_kind(), OuterKind::Geometric);
         assert_eq!(snap.inner_kind(), InnerKind::Indi);
@@ -278,6 +326,8 @@ mod tests {
                 assert_eq!(v.x, v.y);
             }
         }
+        let rate = TrackingWeights::default().rate;
+        assert_eq!(rate.x, rate.y, "MPC_W_RATE_XY holds both");
     }
 
     #[test]
@@ -327,17 +377,66 @@ mod tests {
     }
 
     #[test]
-    fn mpc_bounds_follow_the_vehicle() {
-        let mut v = VehicleParams::reference();
-        v.max_body_rate_radps = nalgebra::Vector3::new(8.0, 7.0, 3.0);
-        v.motor.omega_max_radps *= 1.1;
-        let t = ParamTable::new(&v);
-        assert_eq!(t.get(P::MpcRateMaxXy), 7.0);
-        assert_eq!(t.get(P::MpcRateMaxZ), 3.0);
-        assert_eq!(t.get(P::MpcTMax), v.max_collective_thrust_n());
-        assert_eq!(t.get(P::MpcTMin), 4.0 * v.motor.min_thrust_n());
-        // Out of range for a parameter: clamped to it.
-        v.max_body_rate_radps.z = 500.0;
-        assert_eq!(ParamTable::new(&v).get(P::MpcRateMaxZ), P::MpcRateMaxZ.meta().max);
+    fn a_changed_mpc_weight_reaches_the_stack_config() {
+        let mut t = ParamTable::new(&VehicleParams::reference());
+        t.set(P::MpcWContour, 350.0).unwrap();
+        t.set(P::MpcWRateXy, 0.8).unwrap();
+        t.set(P::MpcHorizon, 12.0).unwrap();
+        t.set(P::MpcDrag, 0.0).unwrap();
+        t.set(P::MpcSolveUs, 4000.0).unwrap();
+        t.set(P::LoopMpcHz, 50.0).unwrap();
+        let stack = t.snapshot().stack_config().unwrap();
+        assert_eq!(stack.mpc.weights.contour, 350.0);
+        assert_eq!(stack.mpc.weights.lag, TrackingWeights::default().lag, "the others keep their value");
+        let rate_z = TrackingWeights::default().rate.z;
+        assert_eq!(stack.mpc.weights.rate, nalgebra::Vector3::new(0.8, 0.8, rate_z));
+        assert_eq!((stack.mpc.horizon, stack.mpc.drag, stack.mpc.solve_delay_us), (12, false, 4000));
+        assert_eq!(stack.mpc_rate_hz, 50.0);
+        assert_eq!(stack.mpc, t.snapshot().mpc_tuning());
+    }
+
+    #[test]
+    fn the_stack_config_over_a_base_keeps_what_the_table_does_not_hold() {
+        let mut t = ParamTable::new(&VehicleParams::reference());
+        t.set(P::MpcIter, 3.0).unwrap();
+        let mut base = StackConfig { emulate_solve_delay: true, ..StackConfig::default() };
+        base.spatial_sampler.window_s = 0.5;
+        base.mpc.iterations = 7;
+        base.outer_rate_hz = 123.0;
+        let stack = t.snapshot().stack_config_over(base).unwrap();
+        assert!(stack.emulate_solve_delay);
+        assert_eq!(stack.spatial_sampler, base.spatial_sampler);
+        assert_eq!(stack.mpc.iterations, 3, "a table field is the table's");
+        assert_eq!(stack.outer_rate_hz, 250.0);
+        let plain = t.snapshot().stack_config().unwrap();
+        assert_eq!(
+            StackConfig { emulate_solve_delay: true, spatial_sampler: base.spatial_sampler, ..plain },
+            stack
+        );
+    }
+
+    #[test]
+    fn mpc_ranges_lie_inside_what_the_core_accepts() {
+        // The MPCs refuse a tuning through these checks (`MpcController::set_tuning`); both ends of
+        // every range must pass them. (The endpoint's tests fly the bounds through a real MPC.)
+        let ends: [fn(&crate::ParamMeta) -> f32; 2] = [|m| m.min, |m| m.max];
+        for pick in ends {
+            let mut t = ParamTable::new(&VehicleParams::reference());
+            for id in P::ALL.into_iter().filter(|id| id.meta().group == crate::Group::Mpc) {
+                t.set(id, pick(id.meta())).unwrap();
+            }
+            let tuning = t.snapshot().mpc_tuning();
+            assert_eq!(tuning.weights.invalid_field(), None, "{tuning:?}");
+            let settings = SolverSettings {
+                horizon: tuning.horizon,
+                max_iterations: tuning.iterations,
+                regularization: tuning.regularization,
+                bound_penalty: tuning.bound_penalty,
+                ..SolverSettings::default()
+            };
+            assert_eq!(settings.validate(MAX_HORIZON), Ok(()), "{tuning:?}");
+            assert!(tuning.failure_limit >= 1 && (0.0..=2.0).contains(&tuning.thrust_lag_compensation));
+        }
+        assert_eq!(P::MpcHorizon.meta().max, MAX_HORIZON as f32);
     }
 }

@@ -13,8 +13,6 @@ use cyb_core::vehicle::VehicleParams;
 
 /// Every configuration the table's defaults come from.
 pub(crate) struct CoreDefaults {
-    /// The vehicle the table is for (the MPCTC's thrust and rate bounds).
-    pub vehicle: VehicleParams,
     /// `IndiConfig::default()`.
     pub indi: IndiConfig,
     /// `PidGains::default()`.
@@ -28,7 +26,8 @@ pub(crate) struct CoreDefaults {
     pub eskf: EskfConfig,
     /// `WlsConfig::default()`.
     pub wls: WlsConfig,
-    /// `StackConfig::default()` (its supervisor thresholds are `SupervisorConfig::default()`).
+    /// `StackConfig::default()` (its supervisor thresholds are `SupervisorConfig::default()`, its MPC
+    /// tuning `MpcTuning::default()`).
     pub stack: StackConfig,
     /// The selection the SITL flies by default.
     pub selection: Selection,
@@ -37,11 +36,13 @@ pub(crate) struct CoreDefaults {
 }
 
 impl CoreDefaults {
-    /// The core's defaults for `vehicle`.
+    /// The core's defaults for `vehicle`. None of them depends on the vehicle at present (the MPCs
+    /// take their input bounds from the vehicle itself); the table is still built per vehicle, so
+    /// that one can.
     pub fn new(vehicle: &VehicleParams) -> Self {
+        let _ = vehicle;
         let stack = StackConfig::default();
         Self {
-            vehicle: *vehicle,
             indi: IndiConfig::default(),
             pid: PidGains::default(),
             geo_gain_set: match stack.geometric_gains {
@@ -55,11 +56,6 @@ impl CoreDefaults {
             selection: DEFAULT_SELECTION,
             feasibility: FeasibilityLimits::default(),
         }
-    }
-
-    /// Smallest collective thrust of the vehicle: every rotor at idle [N].
-    pub fn min_collective_thrust_n(&self) -> f32 {
-        self.vehicle.motor.min_thrust_n() * self.vehicle.rotor_count as f32
     }
 }
 

@@ -67,7 +67,7 @@ labelled_enum! {
         /// `GEO_*`.
         Geometric = "Geometric outer loop", "Geometric SE(3) tracking with flatness feed-forward (`GeometricGains`).";
         /// `MPC_*`.
-        Mpctc = "MPCTC outer loop", "Model predictive contour-tracking control; not yet compiled in, so nothing reads these yet.";
+        Mpc = "MPC outer loops", "The two model predictive outer loops, MPCTC (contour tracking) and the rigid-body NMPC (`MpcTuning`, `TrackingWeights`): cost weights and solver settings, applied to the flying MPC between solves. Both share these values; the NMPC's quadratic cost uses MPC_W_CONTOUR in every direction and ignores MPC_W_LAG. The stage cost is a sum of weighted squared errors against the reference (`docs/mpc.md`): what shapes the plan is each weight relative to the others.";
         /// `ALLOC_*`.
         Allocation = "Allocation", "Weighted least-squares rotor allocation (`WlsConfig`).";
         /// `EKF_*`.

@@ -26,9 +26,8 @@ impl ParamTable {
     ///
     /// The defaults come from the core's constructors (`IndiConfig::default()`, `PidGains::default()`,
     /// `GeometricGains::agile()`, `EskfConfig::default()`, `WlsConfig::default()`,
-    /// `StackConfig::default()`) and, for the MPCTC's thrust and rate bounds, from `vehicle`. A
-    /// vehicle-derived default outside its parameter's range is clamped into it (none is, for the
-    /// reference vehicle).
+    /// `StackConfig::default()` with its `MpcTuning::default()`); none depends on `vehicle` at
+    /// present. A default outside its parameter's range would be clamped into it (none is).
     pub fn new(vehicle: &VehicleParams) -> Self {
         let mut defaults = raw_defaults(&CoreDefaults::new(vehicle));
         for (value, id) in defaults.iter_mut().zip(ParamId::ALL) {
@@ -178,9 +177,14 @@ mod tests {
     #[test]
     fn a_controller_this_build_lacks_is_refused_and_named() {
         let mut t = table();
-        let mpctc = OuterKind::ALL.iter().position(|k| *k == OuterKind::Mpctc).unwrap() as f32;
-        let e = t.set(P::CtlOuter, mpctc).unwrap_err();
-        assert_eq!(e.to_string(), "CTL_OUTER = 1: 'mpctc' is not compiled into this firmware");
+        // Whichever build tests this (a workspace build may unify the MPCs in), `nn` is never in it.
+        let lacking = OuterKind::ALL.iter().position(|k| !k.is_compiled()).unwrap();
+        let name = OuterKind::ALL[lacking].name();
+        let e = t.set(P::CtlOuter, lacking as f32).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("CTL_OUTER = {lacking}: '{name}' is not compiled into this firmware")
+        );
         assert_eq!(t.get(P::CtlOuter), 0.0);
         let pid = InnerKind::ALL.iter().position(|k| *k == InnerKind::Pid).unwrap() as f32;
         assert!(t.set(P::CtlInner, pid).is_ok());

@@ -170,7 +170,7 @@ mod tests {
         let r = check_value(P::IndiRateKx, f32::NAN).unwrap_err();
         assert_eq!(r.to_string(), "INDI_RATE_K_X = NaN: not a finite number; allowed 1 … 200 1/s");
         let r = check_value(P::MpcHorizon, 2.5).unwrap_err();
-        assert_eq!(r.to_string(), "MPC_HORIZON = 2.5: must be a whole number; allowed 2 … 20");
+        assert_eq!(r.to_string(), "MPC_HORIZON = 2.5: must be a whole number; allowed 1 … 20 stages");
         let r = check_value(P::CtlOuter, 7.0).unwrap_err();
         assert_eq!(r.to_string(), "CTL_OUTER = 7: allowed 0 … 3 (0 geometric, 1 mpctc, 2 nmpc, 3 nn)");
         let r = check_value(P::IndiSpinUp, 2.0).unwrap_err();

@@ -17,6 +17,7 @@ use crate::core_defaults::CoreDefaults;
 use crate::meta::ParamType::{Bool, Enum, Float, Int};
 use crate::meta::{Group, ParamMeta};
 use core::f32::consts::PI;
+use cyb_core::control::mpc::MAX_HORIZON;
 use cyb_core::estimation::eskf::{CHI2_999, Gate};
 use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
 
@@ -51,7 +52,10 @@ define_params! {
     group LoopRates {
         LoopOuterHz = "LOOP_OUTER_HZ", Int, [50.0, 1000.0], "Hz", reboot: true,
             default: d.stack.outer_rate_hz,
-            "Outer-loop rate (`StackConfig::outer_rate_hz`); the period is rounded to whole microseconds.";
+            "Outer-loop rate of the geometric controller (`StackConfig::outer_rate_hz`); the period is rounded to whole microseconds.";
+        LoopMpcHz = "LOOP_MPC_HZ", Int, [10.0, 500.0], "Hz", reboot: true,
+            default: d.stack.mpc_rate_hz,
+            "Outer-loop rate of MPCTC and the NMPC, one solve per tick (`StackConfig::mpc_rate_hz`); the period is rounded to whole microseconds. The board must finish a solve (MPC_SOLVE_US) within the period.";
         LoopInnerHz = "LOOP_INNER_HZ", Int, [250.0, 4000.0], "Hz", reboot: true,
             default: d.stack.inner_rate_hz,
             "Inner-loop rate (`StackConfig::inner_rate_hz`), also the rate INDI designs its sync filter for (`IndiConfig::sample_rate_hz`).";
@@ -180,52 +184,58 @@ define_params! {
             "Custom set: scale c of the collective's motor-lag lead, T_cmd ≈ T_ff(t + c τ_m) (1 = the motor time constant, 0 = off).";
     }
 
-    group Mpctc {
-        MpcHorizon = "MPC_HORIZON", Int, [2.0, 20.0], "", reboot: false,
-            default: 20.0,
-            "Prediction horizon in steps of MPC_DT. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcDt = "MPC_DT", Float, [0.01, 0.2], "s", reboot: true,
-            default: 0.05,
-            "Step of the prediction model. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcIter = "MPC_ITER", Int, [1.0, 5.0], "", reboot: false,
-            default: 1.0,
-            "Solver iterations per outer tick (warm-started; real-time iteration at 1). Used by the MPCTC outer loop (not yet compiled in).";
+    group Mpc {
         MpcWContour = "MPC_W_CONTOUR", Float, [0.0, 10000.0], "1/m²", reboot: false,
-            default: 100.0,
-            "Weight of the squared contour error (distance across the path). Used by the MPCTC outer loop (not yet compiled in).";
+            default: d.stack.mpc.weights.contour,
+            "Weight w_c of the squared position error across the path (MPCTC: the part normal to the reference velocity; below 0.1 m/s, and in the NMPC's quadratic cost always, the whole position error in every direction). Raising it pulls the vehicle onto the path harder: smaller tracking error, but sharper thrust and rate commands and more input saturation.";
         MpcWLag = "MPC_W_LAG", Float, [0.0, 10000.0], "1/m²", reboot: false,
-            default: 20.0,
-            "Weight of the squared lag error (distance along the path). Used by the MPCTC outer loop (not yet compiled in).";
-        MpcWVel = "MPC_W_VEL", Float, [0.0, 10000.0], "s²/m²", reboot: false,
-            default: 1.0,
-            "Weight of the squared velocity error against the reference. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcWTilt = "MPC_W_TILT", Float, [0.0, 10000.0], "1/rad²", reboot: false,
-            default: 5.0,
-            "Weight of the squared tilt error against the flat-output attitude. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcWYaw = "MPC_W_YAW", Float, [0.0, 10000.0], "1/rad²", reboot: false,
-            default: 2.0,
-            "Weight of the squared yaw error. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcWThrust = "MPC_W_THRUST", Float, [0.0, 10000.0], "1/N²", reboot: false,
-            default: 0.1,
-            "Weight of the squared collective-thrust deviation from hover. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcWRate = "MPC_W_RATE", Float, [0.0, 10000.0], "s²/rad²", reboot: false,
-            default: 0.5,
-            "Weight of the squared commanded body rate. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcTMin = "MPC_T_MIN", Float, [0.0, 100.0], "N", reboot: false,
-            default: d.min_collective_thrust_n(),
-            "Smallest collective thrust the MPCTC may command; default: every rotor at idle. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcTMax = "MPC_T_MAX", Float, [0.1, 1000.0], "N", reboot: false,
-            default: d.vehicle.max_collective_thrust_n(),
-            "Largest collective thrust the MPCTC may command; default: every rotor at full command. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcRateMaxXy = "MPC_RATE_MAX_XY", Float, [0.5, 50.0], "rad/s", reboot: false,
-            default: d.vehicle.max_body_rate_radps.x.min(d.vehicle.max_body_rate_radps.y),
-            "Largest commanded roll and pitch rate; default: the vehicle's smaller x/y limit. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcRateMaxZ = "MPC_RATE_MAX_Z", Float, [0.5, 50.0], "rad/s", reboot: false,
-            default: d.vehicle.max_body_rate_radps.z,
-            "Largest commanded yaw rate; default: the vehicle's z limit. Used by the MPCTC outer loop (not yet compiled in).";
-        MpcSolveUs = "MPC_SOLVE_US", Int, [0.0, 20000.0], "µs", reboot: false,
-            default: 1000.0,
-            "Modelled solve latency: the MPCTC plans from the state predicted this far ahead. Used by the MPCTC outer loop (not yet compiled in).";
+            default: d.stack.mpc.weights.lag,
+            "Weight w_l of the squared position error along the path (MPCTC only; the NMPC ignores it). Raising it keeps the vehicle level with the reference point; lowering it lets the vehicle fall behind or run ahead along the path to stay on it across.";
+        MpcWVel = "MPC_W_VEL", Float, [0.0, 1000.0], "s²/m²", reboot: false,
+            default: d.stack.mpc.weights.velocity,
+            "Weight w_v of the squared velocity error against the reference, ‖v − v_r‖². Raising it damps the motion and follows the reference's speed more closely, at the price of position error when the two disagree.";
+        MpcWTilt = "MPC_W_TILT", Float, [0.0, 1000.0], "", reboot: false,
+            default: d.stack.mpc.weights.tilt,
+            "Weight w_tilt of the squared roll/pitch part of the attitude error against the flat-output attitude (the error quaternion's vector part, about half the angle in rad). Raising it keeps the tilt close to the feed-forward's: smoother attitude, less authority left to correct position.";
+        MpcWYaw = "MPC_W_YAW", Float, [0.0, 1000.0], "", reboot: false,
+            default: d.stack.mpc.weights.yaw,
+            "Weight w_yaw of the squared yaw part of the attitude error (about half the heading error in rad). Raising it holds the reference heading more tightly.";
+        MpcWThrust = "MPC_W_THRUST", Float, [0.0, 100.0], "1/N²", reboot: false,
+            default: d.stack.mpc.weights.thrust,
+            "Weight w_T of the squared collective-thrust deviation from the flatness feed-forward. Raising it makes the collective stick to the feed-forward: smoother thrust, slower correction of height and path errors.";
+        MpcWRateXy = "MPC_W_RATE_XY", Float, [0.0, 100.0], "s²/rad²", reboot: false,
+            default: d.stack.mpc.weights.rate.x,
+            "Weight w_ω of the squared roll- and pitch-rate deviation from the feed-forward body rates (body x and y). Raising it smooths the attitude commands and slows the tilt response.";
+        MpcWRateZ = "MPC_W_RATE_Z", Float, [0.0, 100.0], "s²/rad²", reboot: false,
+            default: d.stack.mpc.weights.rate.z,
+            "Weight w_ω of the squared yaw-rate deviation from the feed-forward (body z). Raising it smooths and slows heading corrections.";
+        MpcWTerminal = "MPC_W_TERMINAL", Float, [0.0, 100.0], "", reboot: false,
+            default: d.stack.mpc.weights.terminal_scale,
+            "Scale s_N of the terminal cost: the state part of the stage cost (position, velocity, attitude) at the last stage, times this. Raising it makes each plan end on the reference, which steadies a short horizon; too high and the plans turn abrupt.";
+        MpcWBound = "MPC_W_BOUND", Float, [0.0, 1000000.0], "", reboot: false,
+            default: d.stack.mpc.bound_penalty,
+            "Weight of the cubic penalty on inputs (collective thrust, body rates) that come closer to the vehicle's limits than 5 % of their range. Raising it keeps plans further from saturation, so the clamp rarely cuts a command, at the price of tracking near the limits; 0 leaves only the clamp.";
+        MpcHorizon = "MPC_HORIZON", Int, [1.0, MAX_HORIZON as f32], "stages", reboot: false,
+            default: d.stack.mpc.horizon as f32,
+            "Prediction horizon, in stages of the MPCs' fixed stage length (`MPC_DT_S`, 50 ms): 20 looks 1 s ahead. A longer horizon anticipates corners and braking earlier; each solve costs time in proportion to it.";
+        MpcIter = "MPC_ITER", Int, [1.0, 10.0], "", reboot: false,
+            default: f32::from(d.stack.mpc.iterations),
+            "Gauss–Newton iterations per solve, warm-started from the previous plan (1 = real-time iteration). More iterations bring each plan closer to the optimum; each one costs about a full solve's time (see MPC_SOLVE_US).";
+        MpcReg = "MPC_REG", Float, [0.0, 1.0], "", reboot: false,
+            default: d.stack.mpc.regularization,
+            "Initial Levenberg–Marquardt regularisation added to the input Hessian in the backward sweep (grown ×10 on a failed factorisation). Raising it makes steps shorter and more cautious, so the plan converges more slowly; the default is numerical insurance only.";
+        MpcDrag = "MPC_DRAG", Bool, [0.0, 1.0], "", reboot: false,
+            default: flag(d.stack.mpc.drag),
+            "Predict with the vehicle model's rotor and body drag; off predicts without it, which leaves the drag to feedback (larger lag at speed).";
+        MpcFailLimit = "MPC_FAIL_LIMIT", Int, [1.0, 100.0], "", reboot: false,
+            default: f32::from(d.stack.mpc.failure_limit),
+            "Consecutive failed solves after which the MPC gives up and the geometric fallback flies, until the MPC is selected again (CTL_OUTER switched away and back) or the vehicle re-arms. Higher rides out more bad solves on the last usable plan.";
+        MpcSolveUs = "MPC_SOLVE_US", Int, [0.0, 50000.0], "µs", reboot: false,
+            default: d.stack.mpc.solve_delay_us as f32,
+            "Time one solve takes on the board: the MPC plans from the state predicted this far ahead with the command in force, and the SITL holds each command back by it. Reported as CYB_CONTROLLER_STATUS.solve_time_us. Set it to the measured solve time; 0 assumes an instant solve.";
+        MpcThrLagComp = "MPC_THR_LAG_COMP", Float, [0.0, 2.0], "", reboot: false,
+            default: d.stack.mpc.thrust_lag_compensation,
+            "Scale c of the collective's motor-lag lead: the command leads the plan's thrust by c τ_m along its slope (1 = the motor time constant, 0 = off), as GEO_THR_LAG_COMP does for the geometric controller.";
     }
 
     group Allocation {

@@ -277,17 +277,17 @@ fn the_combination_check_finds_an_order_the_vehicle_accepts() {
 #[test]
 fn a_combination_the_table_refuses_is_reported_at_its_lines() {
     let file =
-        parse_ok("INDI_RATE_K_X = 100.0\nINDI_SYNC_HZ = 200.0\nLOOP_INNER_HZ = 250\nCTL_OUTER = \"mpctc\"\n");
+        parse_ok("INDI_RATE_K_X = 100.0\nINDI_SYNC_HZ = 200.0\nLOOP_INNER_HZ = 250\nCTL_OUTER = \"nn\"\n");
     let errors = check_combination(&file, &reference()).unwrap_err();
     let message = errors.to_string();
     let lines: Vec<_> = errors.errors().iter().map(|e| (e.line, e.problem.id())).collect();
-    // Whichever of the two INDI values was set first, the other is refused; MPCTC is not built.
+    // Whichever of the two INDI values was set first, the other is refused; `nn` is in no build.
     assert_eq!(lines.len(), 2, "{message}");
     assert!(lines[0] == (2, Some(P::IndiSyncHz)) || lines[0] == (3, Some(P::LoopInnerHz)), "{message}");
     assert_eq!(lines[1], (4, Some(P::CtlOuter)), "{message}");
     assert!(message.contains("the INDI configuration would be invalid"), "{message}");
     assert!(
-        message.ends_with("vehicle.toml:4: CTL_OUTER = 1: 'mpctc' is not compiled into this firmware"),
+        message.ends_with("vehicle.toml:4: CTL_OUTER = 3: 'nn' is not compiled into this firmware"),
         "{message}"
     );
     assert!(errors.errors().iter().all(|e| matches!(e.problem, Problem::Refused(_))));

@@ -198,7 +198,8 @@ impl InstanceFile {
     /// Reads and checks a file; the error names the file and what is wrong.
     pub fn read(path: &Path) -> Result<Self, String> {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let file: InstanceFile = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let file: InstanceFile =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
         file.check().map_err(|e| format!("{}: {e}", path.display()))?;
         Ok(file)
     }
@@ -247,7 +248,8 @@ impl InstanceFile {
         let clamp = self.clamp_bounds.as_ref().map_or(penalty, input_bounds);
         // The margin that puts the penalty bounds where the file has them (thrust's range decides).
         let range = clamp.upper[0] - clamp.lower[0];
-        let margin = if range > 0.0 { ((penalty.lower[0] - clamp.lower[0]) / range).clamp(0.0, 0.49) } else { 0.0 };
+        let margin =
+            if range > 0.0 { ((penalty.lower[0] - clamp.lower[0]) / range).clamp(0.0, 0.49) } else { 0.0 };
         SolverSettings {
             horizon,
             dt_s: self.model.dt_s,
@@ -272,7 +274,8 @@ impl InstanceFile {
             rate: Vector3::from(w.rate),
             terminal_scale: w.terminal_scale,
         };
-        let mode = if self.position_cost == "quadratic" { PositionCost::Quadratic } else { PositionCost::Contour };
+        let mode =
+            if self.position_cost == "quadratic" { PositionCost::Quadratic } else { PositionCost::Contour };
         let mut cost = TrackingCost::new(mode, weights);
         let inst = &self.instances[i];
         cost.set_references(horizon, |k| StageReference {

@@ -182,6 +182,20 @@ fn kkt_residual_is_the_gradient_of_the_reduced_cost() {
     );
 }
 
+/// Weights of moderate stiffness, fixed here so the tests do not move with the tuned defaults.
+fn moderate_weights() -> TrackingWeights {
+    TrackingWeights {
+        contour: 200.0,
+        lag: 20.0,
+        velocity: 2.0,
+        tilt: 20.0,
+        yaw: 2.0,
+        thrust: 0.05,
+        rate: Vector3::new(0.5, 0.5, 0.2),
+        terminal_scale: 5.0,
+    }
+}
+
 fn hover_reference(at: Vector3<f32>, mass: f32) -> StageReference {
     StageReference {
         position_m: at,
@@ -203,7 +217,7 @@ fn displaced_state() -> StateVec {
 fn iterations_converge_on_the_nonlinear_quadrotor_problem() {
     let vehicle = VehicleParams::default();
     let dynamics = Rk4Quadrotor { model: QuadrotorModel::of_vehicle(&vehicle, true), dt_s: 0.05 };
-    let mut cost = TrackingCost::<N>::new(PositionCost::Contour, TrackingWeights::default());
+    let mut cost = TrackingCost::<N>::new(PositionCost::Contour, moderate_weights());
     let target = hover_reference(Vector3::new(0.0, 0.0, 1.0), vehicle.mass_kg);
     cost.set_references(N, |_| target);
     let x0 = displaced_state();
@@ -238,7 +252,7 @@ fn iterations_converge_on_the_nonlinear_quadrotor_problem() {
 fn bounds_hold_and_bad_input_keeps_the_plan() {
     let vehicle = VehicleParams::default();
     let dynamics = Rk4Quadrotor { model: QuadrotorModel::of_vehicle(&vehicle, false), dt_s: 0.05 };
-    let mut cost = TrackingCost::<N>::new(PositionCost::Contour, TrackingWeights::default());
+    let mut cost = TrackingCost::<N>::new(PositionCost::Contour, moderate_weights());
     // A target 30 m up: the thrust wants far more than the bound.
     let target = hover_reference(Vector3::new(0.0, 0.0, 30.0), vehicle.mass_kg);
     cost.set_references(N, |_| target);

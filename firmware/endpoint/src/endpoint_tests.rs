@@ -5,7 +5,7 @@ use cyb_core::frames::Vec3;
 use cyb_core::time::TimeUs;
 use cyb_core::trajectory::PolySegment;
 use cyb_core::types::VehicleState;
-use cyb_core::variants::{EstimatorKind, InnerKind};
+use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
 use cyb_core::vehicle::VehicleParams;
 use cyb_params::{COUNT, ParamId, ParamTable};
 use cyb_protocol::dialect::*;
@@ -26,10 +26,16 @@ struct Rig {
 impl Rig {
     /// A vehicle on the truth estimator, resting on the floor, so it can arm.
     fn new() -> Self {
+        Self::with_outer(OuterKind::Geometric)
+    }
+    /// [`Rig::new`] flying `outer`.
+    fn with_outer(outer: OuterKind) -> Self {
         let vehicle = VehicleParams::reference();
         let mut table = ParamTable::new(&vehicle);
         let truth = EstimatorKind::ALL.iter().position(|k| *k == EstimatorKind::Truth).unwrap();
         table.set(ParamId::CtlEstimator, truth as f32).unwrap();
+        let outer = OuterKind::ALL.iter().position(|k| *k == outer).unwrap();
+        table.set(ParamId::CtlOuter, outer as f32).unwrap();
         let mut r = Self {
             e: Endpoint::new(EndpointConfig::default()),
             v: Vehicle::new(vehicle, table).unwrap(),
@@ -332,4 +338,91 @@ fn mission_lists_are_empty_and_timesync_requests_are_answered() {
     // A response (tc1 ≠ 0) is not answered again.
     r.send(MavMessage::TIMESYNC(TIMESYNC_DATA { tc1: 5, ts1: 42, target_system: 1, target_component: 1 }));
     assert!(r.take().is_empty());
+}
+
+/// The last CYB_CONTROLLER_STATUS in `sent`.
+fn last_controller_status(sent: &[MavMessage]) -> Option<CYB_CONTROLLER_STATUS_DATA> {
+    sent.iter().rev().find_map(|m| match m {
+        MavMessage::CYB_CONTROLLER_STATUS(s) => Some(s.clone()),
+        _ => None,
+    })
+}
+
+/// Arms, takes off and flies `ms` milliseconds of the climb (the truth estimator keeps the vehicle
+/// on the floor, which the outer loop does not know: it flies the takeoff plan all the same).
+fn take_off(r: &mut Rig, ms: u64) {
+    r.run(10);
+    r.v.stack_mut().arm(r.now).unwrap();
+    r.v.stack_mut().takeoff(r.now, Some(1.0)).unwrap();
+    r.run(ms);
+    assert!(r.v.stack().mode().is_flying());
+}
+
+#[test]
+fn the_controller_status_carries_the_mpc_solver_figures() {
+    for outer in [OuterKind::Mpctc, OuterKind::Nmpc] {
+        let mut r = Rig::with_outer(outer);
+        assert_eq!(r.v.stack().selection().outer, outer);
+        take_off(&mut r, 300);
+        let s = last_controller_status(&r.take()).expect("CYB_CONTROLLER_STATUS streams");
+        assert_eq!(s.fallback, CybFallbackReason::CYB_FALLBACK_REASON_NONE, "{outer:?}");
+        assert!(s.iterations >= 1, "{outer:?}: {s:?}");
+        assert!(s.kkt.is_finite() && s.kkt >= 0.0, "{outer:?}: {s:?}");
+        assert!(s.cost.is_finite() && s.cost >= 0.0, "{outer:?}: {s:?}");
+        let d = r.v.stack().outer_diagnostics().unwrap();
+        assert_eq!(s.solve_time_us, d.solve_time_us, "MPC_SOLVE_US = 0 by default");
+        // A tuned solve time shows up at once (the next tick applies the table).
+        r.send(set("MPC_SOLVE_US", 2500.0));
+        r.send(set("MPC_ITER", 2.0));
+        r.run(100);
+        let s = last_controller_status(&r.take()).unwrap();
+        assert_eq!(s.solve_time_us, 2500, "{outer:?}");
+        assert!((1..=2).contains(&s.iterations), "{outer:?}: {s:?}");
+    }
+}
+
+#[test]
+fn without_a_solver_the_status_says_none() {
+    let mut r = Rig::new();
+    take_off(&mut r, 300);
+    assert!(r.v.stack().outer_diagnostics().is_none());
+    let s = last_controller_status(&r.take()).expect("CYB_CONTROLLER_STATUS streams");
+    assert_eq!(s.outer, CybOuterController::CYB_OUTER_CONTROLLER_GEOMETRIC);
+    assert_eq!((s.solve_time_us, s.iterations), (0, 0));
+    assert!(s.kkt.is_nan() && s.cost.is_nan(), "{s:?}");
+}
+
+#[test]
+fn every_mpc_parameter_at_its_bounds_is_accepted_by_the_flying_mpc() {
+    use crate::vehicle::Applied;
+    let mut r = Rig::with_outer(OuterKind::Mpctc);
+    take_off(&mut r, 50);
+    let mpc = || ParamId::ALL.into_iter().filter(|id| id.name().starts_with("MPC_"));
+    for id in mpc() {
+        let m = id.meta();
+        for v in [m.min, m.max, r.v.params().default_value(id)] {
+            r.v.params_mut().set(id, v).unwrap();
+            let applied = r.v.apply_params();
+            assert!(
+                matches!(applied, Applied::Retuned | Applied::Unchanged),
+                "{} = {v}: {applied:?}",
+                m.name
+            );
+            r.run(20);
+        }
+    }
+    assert_eq!(r.v.stack().config().mpc, r.v.params().snapshot().mpc_tuning());
+    assert_eq!(r.v.stack().selection().outer, OuterKind::Mpctc);
+}
+
+#[test]
+fn a_base_config_keeps_what_the_table_does_not_hold_across_retunes() {
+    let vehicle = VehicleParams::reference();
+    let base = cyb_core::scheduler::StackConfig { emulate_solve_delay: true, ..Default::default() };
+    let mut v = Vehicle::with_base_config(vehicle, ParamTable::new(&vehicle), base).unwrap();
+    assert!(v.stack().config().emulate_solve_delay);
+    v.params_mut().set(ParamId::MpcWContour, 300.0).unwrap();
+    v.tick(TimeUs(1000));
+    assert_eq!(v.stack().config().mpc.weights.contour, 300.0);
+    assert!(v.stack().config().emulate_solve_delay);
 }

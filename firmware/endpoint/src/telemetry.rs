@@ -305,23 +305,28 @@ fn estimator_wire(k: EstimatorKind) -> CybEstimator {
     }
 }
 
-/// CYB_CONTROLLER_STATUS.
+/// CYB_CONTROLLER_STATUS. The solver fields come from the outer loop's diagnostics when it has a
+/// solver (the MPCs: the last solve's iterations, KKT residual and cost, and the solve time it
+/// assumes, `MPC_SOLVE_US`); without one they are 0 and NaN.
 pub fn controller_status(v: &Vehicle, now: TimeUs, fallback: CybFallbackReason) -> MavMessage {
     let st = v.stack();
     let sel = st.selection();
     let (_, t, duration) = st.plan_progress();
     let err = st.state().map_or(f32::NAN, |s| (s.position_m - st.reference().flat.position_m).norm());
     let tr = st.thrust_rates();
+    let (solve_time_us, iterations, kkt, cost) = st
+        .outer_diagnostics()
+        .map_or((0, 0, f32::NAN, f32::NAN), |d| (d.solve_time_us, d.iterations, d.kkt, d.cost));
     MavMessage::CYB_CONTROLLER_STATUS(CYB_CONTROLLER_STATUS_DATA {
         time_boot_ms: ms(now),
         outer: outer_wire(sel.outer),
         inner: inner_wire(sel.inner),
         fallback,
         fallback_count: st.counters().outer_fallbacks,
-        solve_time_us: 0,
-        iterations: 0,
-        kkt: f32::NAN,
-        cost: f32::NAN,
+        solve_time_us,
+        iterations,
+        kkt,
+        cost,
         trajectory_time: t,
         progress: if duration > 0.0 { (t / duration).clamp(0.0, 1.0) } else { 0.0 },
         tracking_error: err,

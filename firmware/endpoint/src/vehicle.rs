@@ -5,7 +5,7 @@
 //! applied, retunes the stack from it (between solves and ticks, never inside one). A change the
 //! stack refuses is reported and the previous tuning stays.
 
-use cyb_core::scheduler::{FlightStack, StackError};
+use cyb_core::scheduler::{FlightStack, StackConfig, StackError};
 use cyb_core::time::TimeUs;
 use cyb_core::trajectory::feasibility::FeasibilityLimits;
 use cyb_core::types::RotorCommands;
@@ -36,6 +36,8 @@ fn conflict_field(c: &Conflict) -> &'static str {
 pub struct Vehicle {
     stack: FlightStack,
     params: ParamTable,
+    /// The stack configuration the table's values are laid over (its fields the table lacks).
+    base: StackConfig,
     applied_version: u32,
     /// What the last application refused, until the endpoint says it.
     unreported: Option<&'static str>,
@@ -45,12 +47,24 @@ impl Vehicle {
     /// A vehicle on `params` (whose defaults come from `vehicle`), with the controllers the table
     /// selects.
     pub fn new(vehicle: VehicleParams, params: ParamTable) -> Result<Self, StackError> {
+        Self::with_base_config(vehicle, params, StackConfig::default())
+    }
+
+    /// [`Vehicle::new`] with the table's values laid over `base` rather than
+    /// `StackConfig::default()`: the fields the table does not hold (`emulate_solve_delay`,
+    /// `spatial_sampler`) are `base`'s, now and at every retune. The SITL turns
+    /// `emulate_solve_delay` on this way, to hold each MPC command back by `MPC_SOLVE_US`.
+    pub fn with_base_config(
+        vehicle: VehicleParams,
+        params: ParamTable,
+        base: StackConfig,
+    ) -> Result<Self, StackError> {
         let snap = params.snapshot();
         // The table refuses sets that break the INDI or allocation configuration, so its snapshot
         // always builds.
-        let config = snap.stack_config().map_err(|e| StackError::Refused(conflict_field(&e)))?;
+        let config = snap.stack_config_over(base).map_err(|e| StackError::Refused(conflict_field(&e)))?;
         let stack = FlightStack::new(vehicle, config, snap.selection())?;
-        Ok(Self { stack, applied_version: snap.version(), params, unreported: None })
+        Ok(Self { stack, applied_version: snap.version(), params, base, unreported: None })
     }
 
     /// Applies the parameter table if it changed since the last tick, then runs the stack.
@@ -83,7 +97,7 @@ impl Vehicle {
             return Applied::Unchanged;
         }
         self.applied_version = snap.version();
-        let config = match snap.stack_config() {
+        let config = match snap.stack_config_over(self.base) {
             Ok(c) => c,
             Err(e) => return Applied::Refused(conflict_field(&e)),
         };

@@ -207,6 +207,7 @@ pub fn fly(
 
     let mut armed_at: Option<TimeUs> = None;
     let mut estimated = Vec::new();
+    let mut estimated_at = Vec::new();
     let mut truth_positions = Vec::new();
     let mut max_speed_mps: f64 = 0.0;
     let mut arm_refusals = 0u32;
@@ -278,6 +279,7 @@ pub fn fly(
                 if let Some(s) = est {
                     let p = s.position_m.raw();
                     estimated.push(Vector3::new(p.x as f64, p.y as f64, p.z as f64));
+                    estimated_at.push(t_plan);
                     max_speed_mps = max_speed_mps.max(s.velocity_mps.norm() as f64);
                 }
                 truth_positions.push(true_position_m);
@@ -311,6 +313,7 @@ pub fn fly(
     let errors_true: Vec<f64> = truth_positions.iter().map(|p| path.distance_m(p)).collect();
     let stats = ErrorStats::of(&errors);
     let stats_true = ErrorStats::of(&errors_true);
+    let (lag_rms_s, lag_max_s) = time_lag(&path, plan, &estimated, &estimated_at);
     let crash = sim.crash();
     let sel = options.selection;
     let report = FlightReport {
@@ -359,6 +362,8 @@ pub fn fly(
         crashed: crash.is_some(),
         crash_reason: crash.map(|c| c.to_string()),
         duration_s: mission_window.1 - mission_window.0,
+        lag_rms_s,
+        lag_max_s,
         flight_time_s: armed_at.map_or(0.0, |t| sim.time().secs_since(t) as f64),
         path_length_m: path.length_m(),
         max_speed_mps,
@@ -448,6 +453,28 @@ fn estimator_view(stack: &FlightStack) -> Option<(StateSample, Option<Covariance
 
 /// The mission segment of the plan as a polyline sampled every millisecond, and its largest
 /// planned speed [m/s], from one pass over the samples.
+/// The time lag behind the plan: each estimate's clock time minus the plan time of its nearest path
+/// point, the nearest point found by a monotone alignment (each search starts at the previous match
+/// and looks at most half a second ahead), so a lagging vehicle is not matched to a later crossing
+/// of the path. RMS and largest magnitude [s].
+fn time_lag(path: &PlannedPath, plan: &FlightPlan, estimated: &[Vector3<f64>], at: &[f64]) -> (f64, f64) {
+    let (t0, t1) = (plan.mission_start_s, plan.mission_end_s);
+    let steps = (path.len().max(2) - 1) as f64;
+    let dt = (t1 - t0) / steps;
+    let window = (0.5 / dt.max(1e-6)) as usize;
+    let mut index = 0;
+    let mut sum_sq = 0.0;
+    let mut max: f64 = 0.0;
+    for (p, t) in estimated.iter().zip(at) {
+        index = path.nearest_index_after(p, index, window);
+        let lag = t - (t0 + index as f64 * dt);
+        sum_sq += lag * lag;
+        max = max.max(lag.abs());
+    }
+    let n = estimated.len().max(1) as f64;
+    ((sum_sq / n).sqrt(), max)
+}
+
 fn mission_path(plan: &FlightPlan) -> (PlannedPath, f64) {
     let (t0, t1) = (plan.mission_start_s, plan.mission_end_s);
     let n = ((t1 - t0) / 1e-3).ceil().max(1.0) as usize;

@@ -9,6 +9,7 @@ pub mod fly_flags;
 pub mod metrics;
 pub mod model_errors;
 pub mod odometry_faults;
+pub mod param_flags;
 pub mod rate_step;
 pub mod report;
 pub mod run;

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use cyb_core::scheduler::Selection;
 use cyb_sitl::fly_flags::{PlantErrorFlags, parse_vec3};
+use cyb_sitl::param_flags::{Assignment, apply_params};
 use cyb_sitl::{FlightOptions, PositionSource, fly_file, selection};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -90,13 +91,15 @@ struct FlyArgs {
     physics_rate_hz: Option<f64>,
     /// Geometric controller gains: `agile` (about twice as fast, with the collective's motor-lag
     /// lead; needs INDI's rate loop) or `standard` (PID's set). Default: the set matched to the
-    /// inner loop, `agile` over INDI and `standard` over PID (see docs/control.md).
+    /// inner loop, `agile` over INDI and `standard` over PID (see docs/control.md). Given, it wins
+    /// over `--param GEO_GAIN_SET=…`.
     #[arg(long, value_parser = ["standard", "agile"])]
     outer_gains: Option<String>,
     /// Position source for the estimator (default: mocap indoors, gnss outdoors).
     #[arg(long, value_parser = ["mocap", "gnss"])]
     position_source: Option<String>,
-    /// Fuse every measurement on arrival instead of at its sample time (for comparison).
+    /// Fuse every measurement on arrival instead of at its sample time (for comparison); wins over
+    /// `--param EKF_LAT_COMP=…`.
     #[arg(long)]
     no_latency_compensation: bool,
     /// Drop every position fix sampled in a window: `START_S,DURATION_S` (sim seconds since boot).
@@ -148,6 +151,16 @@ struct FlyArgs {
         help_heading = "Plant errors (unmodelled)"
     )]
     torque_disturbance_nm: Option<String>,
+    /// A parameter of the vehicle's table, repeatable: `NAME=VALUE` as `cyb params set` takes it (a
+    /// number, true/false, or a label: `MPC_DRAG=off`), checked against its range (docs/params.md).
+    /// Every parameter the stack or the ESKF reads applies; the controller selection is --outer,
+    /// --inner and --estimator.
+    #[arg(long = "param", value_name = "NAME=VALUE", help_heading = "Parameters")]
+    params: Vec<String>,
+    /// The time one MPC solve takes on the board [µs]: the MPC plans from the state predicted that
+    /// far ahead and the SITL holds each command back by it. Short for --param MPC_SOLVE_US=US.
+    #[arg(long, value_name = "US", allow_negative_numbers = true, help_heading = "Parameters")]
+    mpc_solve_us: Option<String>,
     /// Print exactly one JSON object instead of a summary.
     #[arg(long)]
     json: bool,
@@ -213,6 +226,17 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         inner: pick(args.inner.as_deref(), selection::inner, d.inner)?,
         estimator: pick(args.estimator.as_deref(), selection::estimator, d.estimator)?,
     };
+    // The parameter table's values over the fly mode's own stack settings. With no assignment this
+    // is `StackConfig::default()`, as before, except that each MPC command is held back by its solve
+    // time (MPC_SOLVE_US, 0 by default) as on the board.
+    let mut assignments = args.params.iter().map(|t| Assignment::param(t)).collect::<Result<Vec<_>, _>>()?;
+    if let Some(us) = &args.mpc_solve_us {
+        assignments.push(Assignment::mpc_solve_us(us));
+    }
+    let base = cyb_core::scheduler::StackConfig { emulate_solve_delay: true, ..options.stack };
+    let tuned = apply_params(&options.sim.vehicle, base, &assignments)?;
+    options.stack = tuned.stack;
+    options.eskf = tuned.eskf;
     if let Some(rate) = args.physics_rate_hz {
         if !(rate.is_finite() && (1000.0..=100_000.0).contains(&rate)) {
             return Err(format!("--physics-rate-hz {rate}: must be between 1000 and 100000"));
@@ -239,12 +263,18 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         torque_disturbance_nm: args.torque_disturbance_nm.clone(),
     };
     options.plant_errors = plant_flags.to_plant_errors(&options.sim.vehicle)?;
-    options.eskf.latency_compensation = !args.no_latency_compensation;
-    options.stack.geometric_gains = match args.outer_gains.as_deref() {
+    if args.no_latency_compensation {
+        options.eskf.latency_compensation = false;
+    }
+    // Given, the flag wins over GEO_GAIN_SET; absent, the table's choice (matched by default) stays.
+    let gains = match args.outer_gains.as_deref() {
         Some("agile") => Some(cyb_core::control::outer::GeometricGains::agile()),
         Some("standard") => Some(cyb_core::control::outer::GeometricGains::default()),
         _ => None,
     };
+    if gains.is_some() {
+        options.stack.geometric_gains = gains;
+    }
     options.position_source = match args.position_source.as_deref() {
         Some("mocap") => Some(PositionSource::MoCap),
         Some("gnss") => Some(PositionSource::Gnss),

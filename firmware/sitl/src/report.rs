@@ -203,6 +203,10 @@ pub struct FlightReport {
     pub max_error_m: f64,
     /// RMS contour error of the true position [m].
     pub rms_error_true_m: f64,
+    /// RMS time lag behind the plan over the mission segment, after a monotone alignment [s].
+    pub lag_rms_s: f64,
+    /// Largest time lag (or lead) [s].
+    pub lag_max_s: f64,
     /// 95th-percentile contour error of the true position [m].
     pub p95_error_true_m: f64,
     /// Largest contour error of the true position [m].
@@ -261,6 +265,12 @@ impl fmt::Display for FlightReport {
             f,
             "error     rms {:.3} m  p95 {:.3} m  max {:.3} m   (true position: rms {:.3} m)",
             self.rms_error_m, self.p95_error_m, self.max_error_m, self.rms_error_true_m
+        )?;
+        writeln!(
+            f,
+            "lag       rms {:.0} ms  max {:.0} ms behind the plan",
+            self.lag_rms_s * 1e3,
+            self.lag_max_s * 1e3
         )?;
         let e = &self.estimator;
         let nees = e.flight.nees_mean.map_or("–".to_string(), |n| format!("{n:.1} (15 if consistent)"));

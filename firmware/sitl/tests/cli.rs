@@ -157,7 +157,8 @@ fn unknown_and_missing_controllers_say_what_exists() {
     let mission = root().join("missions/data/indoor_circle_slow.toml");
     let m = mission.to_str().unwrap();
     assert_clean_error(&sitl(&["fly", "--mission", m, "--outer", "lqr"]), &["--outer", "lqr", "geometric"]);
-    assert_clean_error(&sitl(&["fly", "--mission", m, "--outer", "mpctc"]), &["mpctc", "not compiled"]);
+    // The MPCs are compiled in now; `nn` is known but in no build yet.
+    assert_clean_error(&sitl(&["fly", "--mission", m, "--outer", "nn"]), &["nn", "not compiled"]);
     assert_clean_error(&sitl(&["fly", "--mission", m, "--inner", "foo"]), &["--inner", "pid"]);
     assert_clean_error(&sitl(&["fly", "--mission", m, "--estimator", "ekf"]), &["--estimator", "truth"]);
 }
@@ -229,4 +230,38 @@ fn bad_plant_error_flags_are_refused_naming_the_flag_value_and_range() {
         assert_eq!(out.status.code(), Some(2), "{flags:?}");
         assert_clean_error(&out, needles);
     }
+}
+
+#[test]
+fn bad_param_flags_are_refused_before_anything_flies() {
+    let mission = root().join("missions/data/indoor_circle_slow.toml");
+    let m = mission.to_str().unwrap();
+    let cases: [(&[&str], &[&str]); 5] = [
+        (&["--param", "NO_SUCH=1"], &["--param", "NO_SUCH", "no parameter is named"]),
+        (&["--param", "MPC_HORIZON=99"], &["--param", "MPC_HORIZON", "99", "allowed 1 … 20 stages"]),
+        (&["--param", "MPC_W_LAG=lots"], &["--param", "MPC_W_LAG", "lots", "0 … 10000 1/m²"]),
+        (&["--param", "MPC_ITER"], &["--param", "MPC_ITER", "expected NAME=VALUE"]),
+        (&["--mpc-solve-us", "60000"], &["--mpc-solve-us", "MPC_SOLVE_US", "60000", "allowed 0 … 50000"]),
+    ];
+    for (flags, needles) in cases {
+        let mut args = vec!["fly", "--mission", m];
+        args.extend_from_slice(flags);
+        let out = sitl(&args);
+        assert_eq!(out.status.code(), Some(2), "{flags:?}");
+        assert_clean_error(&out, needles);
+    }
+}
+
+#[test]
+fn a_param_flag_reaches_the_flight() {
+    let mission = root().join("missions/data/indoor_circle_slow.toml");
+    let m = mission.to_str().unwrap();
+    // The custom geometric gain set, softer than the matched agile one: the flight still completes,
+    // and the report names the set flown.
+    let out =
+        sitl(&["fly", "--mission", m, "--param", "GEO_GAIN_SET=custom", "--param", "GEO_KP_XY=12", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["completed"], true, "{v}");
+    assert_eq!(v["outer_gains"], "custom", "{v}");
 }

@@ -210,7 +210,7 @@ fn unknown_names_are_skipped_and_bad_values_rejected_with_a_report() {
     assert!(!report.is_clean());
     let text = report.to_string();
     assert!(text.contains("2 unknown skipped: OLD_GAIN_GONE A_NAME_LONGER_TH"), "{text}");
-    assert!(text.contains("MPC_HORIZON = 99: allowed 2 … 20"), "{text}");
+    assert!(text.contains("MPC_HORIZON = 99: allowed 1 … 20 stages"), "{text}");
 }
 
 #[test]

@@ -102,7 +102,11 @@ struct CasadiRow {
     iterations: f64,
 }
 
-fn run_casadi(python: &PathBuf, file: &PathBuf, repeats: usize) -> Result<(String, CasadiRow, CasadiRow), String> {
+fn run_casadi(
+    python: &PathBuf,
+    file: &PathBuf,
+    repeats: usize,
+) -> Result<(String, CasadiRow, CasadiRow), String> {
     let script = workspace_root().join("tools/casadi/bench_casadi.py");
     let out = Command::new(python)
         .arg(&script)
@@ -125,7 +129,12 @@ fn run_casadi(python: &PathBuf, file: &PathBuf, repeats: usize) -> Result<(Strin
             .iter()
             .filter_map(|c| c.as_f64())
             .collect();
-        Ok(CasadiRow { median_us: num("median_us")?, p90_us: num("p90_us")?, costs, iterations: num("iterations_median")? })
+        Ok(CasadiRow {
+            median_us: num("median_us")?,
+            p90_us: num("p90_us")?,
+            costs,
+            iterations: num("iterations_median")?,
+        })
     };
     let version = v["casadi_version"].as_str().unwrap_or("?").to_string();
     Ok((version, row("ipopt")?, row("sqp1")?))
@@ -165,15 +174,30 @@ fn run(args: Args) -> Result<bool, String> {
     if !args.drag_instances.as_os_str().is_empty() {
         let drag = InstanceFile::read(&drag_path)?;
         let (t, _, _) = time_ours(&drag, 1, args.repeats);
-        rows.push(("cyb, real-time iteration, drag model (as flown)".into(), median(&t), p90(&t), "1".into()));
+        rows.push((
+            "cyb, real-time iteration, drag model (as flown)".into(),
+            median(&t),
+            p90(&t),
+            "1".into(),
+        ));
     }
 
     let mut ok = true;
     let mut notes = Vec::new();
     if let Some(python) = &args.python {
         let (version, ipopt, sqp1) = run_casadi(python, &path, args.casadi_repeats)?;
-        rows.push((format!("CasADi {version} IPOPT, to convergence"), ipopt.median_us, ipopt.p90_us, format!("{}", ipopt.iterations)));
-        rows.push((format!("CasADi {version} sqpmethod, 1 iteration (qrqp)"), sqp1.median_us, sqp1.p90_us, "1".into()));
+        rows.push((
+            format!("CasADi {version} IPOPT, to convergence"),
+            ipopt.median_us,
+            ipopt.p90_us,
+            format!("{}", ipopt.iterations),
+        ));
+        rows.push((
+            format!("CasADi {version} sqpmethod, 1 iteration (qrqp)"),
+            sqp1.median_us,
+            sqp1.p90_us,
+            "1".into(),
+        ));
         let ratio = sqp1.median_us / rti_median;
         let pass = ratio >= args.min_ratio;
         notes.push(format!(

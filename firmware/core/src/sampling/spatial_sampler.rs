@@ -5,7 +5,7 @@
 //! a bounded window ahead of the last progress:
 //!
 //! ```text
-//! τ ∈ [τ_prev, min(T, τ_prev + r_max Δt + w)]        (Δt since the last sample)
+//! τ ∈ [τ_prev, min(T, τ_prev + r_max Δt)]        (Δt since the last sample; w on the first)
 //! ```
 //!
 //! first on a grid of [`GRID_POINTS`], then by Newton steps on `g(τ) = (p(τ) − p)·ṗ(τ)` (the
@@ -13,9 +13,11 @@
 //! progress is monotone, cannot run ahead faster than `r_max` times real time, and cannot jump to
 //! another branch of a self-crossing path (the figure-8's centre) that is further along than the
 //! window. Where the reference is slower than `min_speed` (the rest at either end, a hover) the
-//! projection is ill-posed, and progress follows the clock instead. Progress also never falls more
-//! than `max_lag` behind the clock, so a vehicle that cannot follow (or a projection that stalls)
-//! still reaches the end of the plan; it stops exactly at `T`.
+//! projection is ill-posed (every point is about as near as any other, and a vehicle a centimetre
+//! off would drag progress ahead of the plan), so progress follows the clock instead. Progress also
+//! stays within `max_lag` of the clock either way, so a vehicle that cannot follow (or a projection
+//! that stalls) still reaches the end of the plan, and one that hurries cannot pull the plan ahead;
+//! it stops exactly at `T`.
 
 use crate::graph::{Sampler, Trajectory};
 use crate::time::TimeUs;
@@ -31,17 +33,17 @@ const NEWTON_STEPS: usize = 2;
 pub struct SpatialSamplerConfig {
     /// `r_max`: fastest progress, in trajectory seconds per second.
     pub max_rate: f32,
-    /// `w`: look-ahead beyond `r_max Δt` [s of trajectory time].
+    /// `w`: look-ahead of the first sample after a (re)start [s of trajectory time].
     pub window_s: f32,
     /// Below this reference speed progress follows the clock [m/s].
     pub min_speed_mps: f32,
-    /// Largest lag of progress behind the clock [s].
+    /// Largest lag (or lead) of progress against the clock [s].
     pub max_lag_s: f32,
 }
 
 impl Default for SpatialSamplerConfig {
     fn default() -> Self {
-        Self { max_rate: 2.0, window_s: 0.2, min_speed_mps: 0.1, max_lag_s: 1.0 }
+        Self { max_rate: 2.0, window_s: 0.2, min_speed_mps: 0.1, max_lag_s: 0.5 }
     }
 }
 
@@ -52,12 +54,13 @@ pub struct SpatialSampler {
     start: TimeUs,
     progress_s: f32,
     last: Option<TimeUs>,
+    last_was_sampled: bool,
 }
 
 impl SpatialSampler {
     /// A sampler whose trajectory clock starts at `start`.
     pub fn new(config: SpatialSamplerConfig, start: TimeUs) -> Self {
-        Self { config, start, progress_s: 0.0, last: None }
+        Self { config, start, progress_s: 0.0, last: None, last_was_sampled: false }
     }
     /// Restarts at `start` with progress `progress_s` already made (a bumpless switch from another
     /// sampler keeps its progress).
@@ -65,6 +68,7 @@ impl SpatialSampler {
         self.start = start;
         self.progress_s = if progress_s.is_finite() { progress_s.max(0.0) } else { 0.0 };
         self.last = None;
+        self.last_was_sampled = false;
     }
     /// Progress along the trajectory [s of trajectory time].
     pub fn progress_s(&self) -> f32 {
@@ -125,16 +129,21 @@ impl Sampler for SpatialSampler {
         self.last = Some(now);
         let clock = now.secs_since(self.start).max(0.0);
         let lo = self.progress_s.min(end);
-        let hi = (lo + c.max_rate * dt + c.window_s).min(end);
-        let mut tau = if state.position_m.is_finite() && hi > lo {
+        // The first sample after a (re)start may look a window ahead; later ones only as far as
+        // the fastest progress allows since the last.
+        let reach = if self.last_was_sampled { c.max_rate * dt } else { c.window_s };
+        self.last_was_sampled = true;
+        let hi = (lo + reach).min(end);
+        let slow = trajectory.evaluate(lo).velocity_mps.norm() < c.min_speed_mps;
+        let mut tau = if slow {
+            // A rest or a hover: every point is about as near as any other, so the clock decides.
+            lo + dt
+        } else if state.position_m.is_finite() && hi > lo {
             self.project(trajectory, lo, hi, state)
         } else {
             lo
         };
-        if trajectory.evaluate(tau).velocity_mps.norm() < c.min_speed_mps {
-            tau = tau.max(lo + dt);
-        }
-        tau = tau.max(clock - c.max_lag_s).max(lo).min(end);
+        tau = tau.clamp(clock - c.max_lag_s, clock + c.max_lag_s).max(lo).min(end);
         self.progress_s = tau;
         Reference { time: now, trajectory_time_s: tau, flat: trajectory.evaluate(tau) }
     }
@@ -193,32 +202,36 @@ mod tests {
     #[test]
     fn projects_onto_the_path_and_never_goes_back() {
         let mut s = SpatialSampler::new(SpatialSamplerConfig::default(), ms(0));
-        // Off the path by 0.3 m at x = 1: the projection is τ = 1, not where the clock is.
-        let mut t = 0;
-        let mut r = s.sample(&Line, ms(t), &at(Vec3::new(0.0, 0.3, 1.0)));
-        while t < 600 {
-            t += 10;
-            r = s.sample(&Line, ms(t), &at(Vec3::new(1.0, 0.3, 1.0)));
+        s.resume(ms(0), 1.0);
+        // Off the path by 0.3 m at the point of τ = 1.1 (x = 1.2): progress moves there, not to
+        // where the clock is.
+        let mut r = s.sample(&Line, ms(1000), &at(Vec3::new(1.2, 0.3, 1.0)));
+        for t in (1010..=1200).step_by(10) {
+            r = s.sample(&Line, ms(t), &at(Vec3::new(1.2, 0.3, 1.0)));
         }
-        assert!((r.trajectory_time_s - 1.0).abs() < 1e-3, "{}", r.trajectory_time_s);
+        assert!((r.trajectory_time_s - 1.1).abs() < 1e-3, "{}", r.trajectory_time_s);
         // Moving back along the path does not move progress back.
-        let back = s.sample(&Line, ms(610), &at(Vec3::new(0.2, 0.0, 1.0)));
-        assert!((back.trajectory_time_s - 1.0).abs() < 1e-3);
+        let back = s.sample(&Line, ms(1210), &at(Vec3::new(0.2, 0.0, 1.0)));
+        assert!((back.trajectory_time_s - 1.1).abs() < 1e-3);
     }
 
     #[test]
     fn the_window_bounds_how_far_progress_jumps() {
         let mut s = SpatialSampler::new(SpatialSamplerConfig::default(), ms(0));
         s.resume(ms(0), 1.0);
-        let _ = s.sample(&Circle, ms(0), &at(Vec3::new(libm::cosf(1.0), libm::sinf(1.0), 1.0)));
-        // 10 ms later the vehicle is reported at the point 3 s ahead: progress moves by at most the
-        // window (r_max·Δt + w), never to it.
-        let r = s.sample(&Circle, ms(10), &at(Vec3::new(libm::cosf(4.0), libm::sinf(4.0), 1.0)));
-        assert!(r.trajectory_time_s <= 1.0 + 2.0 * 0.01 + 0.2 + 1e-5, "{}", r.trajectory_time_s);
+        let _ = s.sample(&Circle, ms(1000), &at(Vec3::new(libm::cosf(1.0), libm::sinf(1.0), 1.0)));
+        // 10 ms later the vehicle is reported at the point 3 s ahead: progress moves by at most
+        // r_max·Δt, never to it.
+        let r = s.sample(&Circle, ms(1010), &at(Vec3::new(libm::cosf(4.0), libm::sinf(4.0), 1.0)));
+        assert!(r.trajectory_time_s <= 1.0 + 2.0 * 0.01 + 1e-5, "{}", r.trajectory_time_s);
         // On the second lap the same point is found again, not its first-lap twin.
         let tau = 2.0 * core::f32::consts::PI + 1.0;
         s.resume(ms(0), tau - 0.05);
-        let r = s.sample(&Circle, ms(100), &at(Vec3::new(libm::cosf(1.0), libm::sinf(1.0), 1.0)));
+        let r = s.sample(
+            &Circle,
+            ms((tau * 1000.0) as u64),
+            &at(Vec3::new(libm::cosf(1.0), libm::sinf(1.0), 1.0)),
+        );
         assert!((r.trajectory_time_s - tau).abs() < 1e-3, "{}", r.trajectory_time_s);
     }
 
@@ -231,10 +244,25 @@ mod tests {
         for t in (0..=3000).step_by(10) {
             last = s.sample(&Line, ms(t), &at(Vec3::new(0.0, 0.0, 1.0))).trajectory_time_s;
         }
-        assert!((last - 2.0).abs() < 0.02, "{last}");
-        for t in (3000..=7000).step_by(10) {
+        assert!((last - 2.5).abs() < 0.02, "{last}");
+        // A vehicle that hurries to the end cannot pull progress more than the largest lag ahead of
+        // the clock, and progress stops exactly at the end.
+        let ahead = s.sample(&Line, ms(3010), &at(Vec3::new(8.0, 0.0, 1.0))).trajectory_time_s;
+        assert!(ahead <= 3.01 + 0.5 + 1e-4, "{ahead}");
+        for t in (3020..=7000).step_by(10) {
             last = s.sample(&Line, ms(t), &at(Vec3::new(8.0, 0.0, 1.0))).trajectory_time_s;
         }
         assert_eq!(last, 5.0);
+    }
+
+    #[test]
+    fn a_hover_follows_the_clock_even_when_the_vehicle_is_off() {
+        // Resting at the start until 0.5 s: a vehicle 5 cm ahead along x does not drag progress.
+        let mut s = SpatialSampler::new(SpatialSamplerConfig::default(), ms(0));
+        let mut last = 0.0;
+        for t in (0..=400).step_by(10) {
+            last = s.sample(&Line, ms(t), &at(Vec3::new(0.05, 0.0, 1.0))).trajectory_time_s;
+        }
+        assert!((last - 0.4).abs() < 1e-3, "{last}");
     }
 }

@@ -54,6 +54,25 @@ impl PlannedPath {
         self.points.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
     }
 
+    /// Index of the point nearest `p` among points `from ..= from + window` (clamped to the path): a
+    /// monotone alignment, when each query starts from the previous answer, that cannot jump to
+    /// another branch of a self-crossing path further along than `window` points.
+    pub fn nearest_index_after(&self, p: &Vector3<f64>, from: usize, window: usize) -> usize {
+        let last = self.points.len() - 1;
+        let from = from.min(last);
+        let to = from.saturating_add(window).min(last);
+        let mut best = from;
+        let mut best_sq = f64::INFINITY;
+        for (i, q) in self.points[from..=to].iter().enumerate() {
+            let d = (q - p).norm_squared();
+            if d < best_sq {
+                best_sq = d;
+                best = from + i;
+            }
+        }
+        best
+    }
+
     /// Distance from `p` to the nearest point of the path [m].
     pub fn distance_m(&self, p: &Vector3<f64>) -> f64 {
         if self.points.len() == 1 {

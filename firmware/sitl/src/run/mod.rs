@@ -12,6 +12,7 @@ mod sim_state;
 
 use crate::PositionSource;
 use crate::sensor_feed::{SensorFeed, feed_truth};
+use cyb_core::scheduler::StackConfig;
 use cyb_core::variants::EstimatorKind;
 use cyb_core::vehicle::VehicleParams;
 use cyb_endpoint::{Endpoint, EndpointConfig, Vehicle};
@@ -50,6 +51,10 @@ pub struct RunOptions {
     pub speed: f64,
     /// Where the parameter table persists (loaded at boot, saved after every change).
     pub param_file: Option<std::path::PathBuf>,
+    /// The stack settings no parameter holds; the table's values replace the rest. By default
+    /// `emulate_solve_delay` is on, so each MPC command takes effect `MPC_SOLVE_US` after its solve
+    /// starts, as on the board.
+    pub stack: StackConfig,
 }
 
 impl Default for RunOptions {
@@ -64,6 +69,7 @@ impl Default for RunOptions {
             duration_s: None,
             speed: 1.0,
             param_file: None,
+            stack: StackConfig { emulate_solve_delay: true, ..StackConfig::default() },
         }
     }
 }
@@ -93,7 +99,8 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
         let index = EstimatorKind::ALL.iter().position(|k| *k == kind).unwrap_or(0);
         table.set(ParamId::CtlEstimator, index as f32).map_err(|e| e.to_string())?;
     }
-    let mut vehicle = Vehicle::new(vehicle_params, table).map_err(|e| e.to_string())?;
+    let mut vehicle =
+        Vehicle::with_base_config(vehicle_params, table, options.stack).map_err(|e| e.to_string())?;
     let uses_truth = vehicle.stack().selection().estimator == EstimatorKind::Truth;
     let config = EndpointConfig { system_id: options.system_id, ..EndpointConfig::default() };
     let mut endpoint = Endpoint::new(config);

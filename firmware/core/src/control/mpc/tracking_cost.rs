@@ -57,14 +57,16 @@ pub struct TrackingWeights {
 
 impl Default for TrackingWeights {
     fn default() -> Self {
+        // Chosen on the indoor time-optimal missions in SITL (docs/mpc.md): a stiff contour, a
+        // lag weight two orders lower, light input tracking.
         Self {
-            contour: 200.0,
+            contour: 3000.0,
             lag: 20.0,
             velocity: 2.0,
             tilt: 20.0,
             yaw: 2.0,
-            thrust: 0.05,
-            rate: Vector3::new(0.5, 0.5, 0.2),
+            thrust: 0.01,
+            rate: Vector3::new(0.1, 0.1, 0.05),
             terminal_scale: 5.0,
         }
     }

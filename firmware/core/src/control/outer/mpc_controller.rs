@@ -176,6 +176,9 @@ fn settings_for(vehicle: &VehicleParams, tuning: &MpcTuning) -> Result<SolverSet
     {
         return Err("thrust_lag_compensation");
     }
+    if !(tuning.command_phase.is_finite() && (-1.0..=1.0).contains(&tuning.command_phase)) {
+        return Err("command_phase");
+    }
     let n = vehicle.rotor_count as f32;
     let rate = vehicle.max_body_rate_radps;
     let settings = SolverSettings {
@@ -253,8 +256,8 @@ impl OuterController for MpcController {
         let (u0, u1) = (*plan_u.input(0), *plan_u.input(1));
         let bounds = &self.solver.settings().bounds;
         let lead = self.tuning.thrust_lag_compensation * self.vehicle.motor.time_constant_s / MPC_DT_S;
-        let mut command = u0;
-        command[0] = u0[0] + lead * (u1[0] - u0[0]);
+        let mut command = u0 + (u1 - u0) * self.tuning.command_phase;
+        command[0] += lead * (u1[0] - u0[0]);
         let command = bounds.clamp(&command);
         if !command.iter().all(|v| v.is_finite()) {
             return self.latch(ControlFault::NonFiniteOutput);

@@ -27,6 +27,11 @@ pub struct MpcTuning {
     /// Scale of the collective's motor-lag lead (1 = the vehicle's motor time constant): the
     /// command leads the plan's thrust by `c τ_m` along its slope, as the geometric controller's.
     pub thrust_lag_compensation: f32,
+    /// Where in the plan the command is read, in stages from `u₀` (linearly between stage inputs):
+    /// each planned input holds for a whole stage, so it is the *average* the stage needs, about the
+    /// value at the stage's middle; the inner loop gets a new command every outer tick, so the value
+    /// due now is about half a stage before it (`−0.5`).
+    pub command_phase: f32,
 }
 
 impl Default for MpcTuning {
@@ -41,6 +46,7 @@ impl Default for MpcTuning {
             failure_limit: 3,
             solve_delay_us: 0,
             thrust_lag_compensation: 1.0,
+            command_phase: -0.5,
         }
     }
 }
