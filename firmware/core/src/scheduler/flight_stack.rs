@@ -1182,4 +1182,108 @@ mod tests {
         assert!((0.79..0.82).contains(&t), "disarmed at {t} s");
         assert_eq!(s.completed_flights(), 1);
     }
+
+    /// An MPCTC stack over PID on the truth estimator, armed on the ground at the origin, flying a
+    /// climb to 1 m.
+    #[cfg(feature = "outer-mpctc")]
+    fn mpc_flying(config: StackConfig) -> FlightStack {
+        let sel =
+            Selection { outer: OuterKind::Mpctc, inner: InnerKind::Pid, estimator: EstimatorKind::Truth };
+        let mut s = FlightStack::new(VehicleParams::reference(), config, sel).unwrap();
+        s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
+        s.arm(TimeUs(0)).unwrap();
+        s.takeoff(TimeUs(0), Some(1.0)).unwrap();
+        s
+    }
+
+    /// With the solve delay emulated, an MPC command reaches the inner loop only after the solve
+    /// time; without, at once.
+    #[cfg(feature = "outer-mpctc")]
+    #[test]
+    fn mpc_commands_wait_for_their_emulated_solve_time() {
+        let mut config = StackConfig { emulate_solve_delay: true, ..StackConfig::default() };
+        config.mpc.solve_delay_us = 3000;
+        let mut s = mpc_flying(config);
+        s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
+        s.tick(TimeUs(0));
+        assert!(s.outer_diagnostics().is_some_and(|d| d.iterations == 1), "{:?}", s.outer_diagnostics());
+        assert_eq!(s.thrust_rates().collective_thrust_n, 0.0, "held back");
+        s.on_ground_truth(&at_rest(TimeUs(2000), 0.0));
+        s.tick(TimeUs(2000));
+        assert_eq!(s.thrust_rates().collective_thrust_n, 0.0, "still held back at 2 ms");
+        s.on_ground_truth(&at_rest(TimeUs(3000), 0.0));
+        s.tick(TimeUs(3000));
+        assert!(s.thrust_rates().collective_thrust_n > 1.0, "{:?}", s.thrust_rates());
+
+        let mut now = mpc_flying(StackConfig::default());
+        now.on_ground_truth(&at_rest(TimeUs(0), 0.0));
+        now.tick(TimeUs(0));
+        assert!(now.thrust_rates().collective_thrust_n > 1.0, "{:?}", now.thrust_rates());
+    }
+
+    /// A non-finite solve latches the MPC's fault: the geometric fallback flies and is counted on
+    /// every tick after, until the MPC is selected again.
+    #[cfg(all(feature = "outer-mpctc", feature = "outer-geometric"))]
+    #[test]
+    fn a_failed_mpc_latches_the_geometric_fallback_until_selected_again() {
+        let mut s = mpc_flying(StackConfig::default());
+        let mut t = 0;
+        let mut tick = |s: &mut FlightStack, z: f32| {
+            let mut st = at_rest(TimeUs(t), 0.0);
+            st.position_m = Vec3::new(0.0, 0.0, z);
+            s.on_ground_truth(&st);
+            s.tick(TimeUs(t));
+            t += 10_000;
+        };
+        tick(&mut s, 0.0);
+        assert_eq!(s.counters().outer_fallbacks, 0);
+        // A state so far off that the cost overflows f32: the solve is non-finite.
+        tick(&mut s, 1e19);
+        let after_fault = s.counters().outer_fallbacks;
+        assert_eq!(after_fault, 1);
+        assert!(s.thrust_rates().is_finite());
+        // Back to a sane state: the fault stays latched, the fallback keeps flying.
+        tick(&mut s, 0.2);
+        tick(&mut s, 0.2);
+        assert_eq!(s.counters().outer_fallbacks, after_fault + 2);
+        // Selecting MPCTC again restarts it.
+        s.select(OuterKind::Mpctc, InnerKind::Pid).unwrap();
+        tick(&mut s, 0.2);
+        assert_eq!(s.counters().outer_fallbacks, after_fault + 2);
+    }
+
+    /// MPCTC samples the loaded trajectory spatially: a vehicle that lags its plan by 0.3 s is given
+    /// the reference where it is, not where the clock is; geometric gets the clock's.
+    #[cfg(all(feature = "outer-mpctc", feature = "outer-geometric"))]
+    #[test]
+    fn mpctc_flies_the_loaded_trajectory_on_the_spatial_sampler() {
+        let mut seg = PolySegment::hold(Vec3::new(0.0, 0.0, 0.0), 0.0, 4.0);
+        // x(t) = t²/2 for a while, then the rest of the segment (only the first second matters).
+        seg.coeffs[0][2] = 0.5;
+        let traj = PiecewisePolynomial::from_segments(&[seg]).unwrap();
+        for (outer, expect_lag) in [(OuterKind::Mpctc, true), (OuterKind::Geometric, false)] {
+            let sel = Selection { outer, inner: InnerKind::Pid, estimator: EstimatorKind::Truth };
+            let mut s = FlightStack::new(VehicleParams::reference(), StackConfig::default(), sel).unwrap();
+            s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
+            s.load_trajectory(&traj).unwrap();
+            s.arm(TimeUs(0)).unwrap();
+            s.start_trajectory(TimeUs(0)).unwrap();
+            for k in 0..=100u64 {
+                let t = k as f32 * 0.01;
+                // The vehicle flies the plan 0.3 s late.
+                let late = (t - 0.3).max(0.0);
+                let mut st = at_rest(TimeUs(k * 10_000), 0.0);
+                st.position_m = Vec3::new(0.5 * late * late, 0.0, 0.0);
+                st.velocity_mps = Vec3::new(late, 0.0, 0.0);
+                s.on_ground_truth(&st);
+                s.tick(TimeUs(k * 10_000));
+            }
+            let progress = s.reference().trajectory_time_s;
+            if expect_lag {
+                assert!((progress - 0.7).abs() < 0.05, "{outer:?}: progress {progress}");
+            } else {
+                assert!((progress - 1.0).abs() < 0.02, "{outer:?}: progress {progress}");
+            }
+        }
+    }
 }
