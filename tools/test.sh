@@ -80,6 +80,16 @@ cargo run --quiet --release -p cyb-tools --bin cyb-bench-eskf -- --batches 5
 step "inner loop and allocation cost on the host (release)"
 cargo run --quiet --release -p cyb-tools --bin cyb-bench-inner -- --batches 5
 
+step "MPCTC + INDI + ESKF: the indoor reference missions over 5 seeds against geometric, the ablation, the outdoor Split-S (release)"
+cargo run --quiet --release -p cyb-tools --bin cyb-mpc-sweep -- --check
+cargo run --quiet --release -p cyb-tools --bin cyb-mpc-sweep -- --ablation
+cargo run --quiet --release -p cyb-tools --bin cyb-mpc-sweep -- --check --seeds 1 --min-vmax-mps 30 \
+    missions/data/outdoor_splits-super_fast.toml
+
+step "MPC solve time on the host, side by side with CasADi (IPOPT, one-iteration SQP) on the same instances"
+"$venv/bin/pip" install --quiet --disable-pip-version-check -r tools/casadi/requirements.txt
+cargo run --quiet --release -p cyb-tools --bin cyb-bench-mpc -- --check --python "$venv/bin/python"
+
 step "MAVLink endpoint flash and RAM on thumbv7em (ELF sections of two linked images)"
 cargo run --quiet --release -p cyb-tools --bin cyb-footprint
 
@@ -87,4 +97,5 @@ step "Cortex-M7 instruction counts (QEMU mps2-an500)"
 command -v qemu-system-arm >/dev/null 2>&1 || apt_install qemu-system-arm
 # Host clippy sees only the firmware's stub `main`; lint the firmware itself for its target.
 cargo clippy --quiet --release -p cyb-m7-bench --target thumbv7em-none-eabihf -- -D warnings
-cargo run --quiet --release -p cyb-tools --bin cyb-m7-count
+# Every horizon N = 2 … 20 (about 10 s under QEMU); fails when a baselined row grew by more than 10 %.
+cargo run --quiet --release -p cyb-tools --bin cyb-m7-count -- --check-baseline tools/m7-baseline.json

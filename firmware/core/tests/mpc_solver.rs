@@ -4,8 +4,8 @@
 use cyb_core::control::mpc::layout::{MatXU, MatXX, NU, NX, Q, V};
 use cyb_core::control::mpc::{
     Cost, Dynamics, InputBounds, InputVec, LinearDynamics, PositionCost, QuadrotorModel, Rk4Quadrotor,
-    SolveStatus, Solver, SolverSettings, StageQuadratic, StageReference, StateVec, TerminalQuadratic,
-    TrackingCost, TrackingWeights,
+    SolveStatus, Solver, SolverSettings, StageQuadratic, StageReference, StateJacobianShape, StateVec,
+    TerminalQuadratic, TrackingCost, TrackingWeights,
 };
 use cyb_core::vehicle::{GRAVITY_MPS2, VehicleParams};
 use nalgebra::{DMatrix, DVector, Vector3, Vector4};
@@ -52,9 +52,26 @@ impl Cost for Quadratic {
     }
 }
 
-fn linear_problem(seed: u64) -> (LinearDynamics, Quadratic, StateVec) {
+/// A random linear-quadratic problem; with `shape = Quadrotor` its `A` has the quadrotor's zero
+/// blocks and identity `∂p⁺/∂p`, so the solver takes its structured Riccati products.
+fn linear_problem(seed: u64, shape: StateJacobianShape) -> (LinearDynamics, Quadratic, StateVec) {
     let mut rng = Lcg(seed);
-    let a = MatXX::identity() + MatXX::from_fn(|_, _| 0.08 * rng.next());
+    let mut a = MatXX::identity() + MatXX::from_fn(|_, _| 0.08 * rng.next());
+    if shape == StateJacobianShape::Quadrotor {
+        let (p, v) = (0..3, V..V + 3);
+        for i in 0..NX {
+            for j in 0..NX {
+                let q_row = (Q..Q + 4).contains(&i);
+                let zero = (p.contains(&j) && i != j) || (q_row && v.contains(&j));
+                if zero {
+                    a[(i, j)] = 0.0;
+                }
+            }
+        }
+        for i in p {
+            a[(i, i)] = 1.0;
+        }
+    }
     let b = MatXU::from_fn(|_, _| 0.3 * rng.next());
     let c = StateVec::from_fn(|_, _| 0.05 * rng.next());
     let q = MatXX::from_diagonal(&StateVec::from_fn(|_, _| 1.5 + rng.next()));
@@ -63,7 +80,7 @@ fn linear_problem(seed: u64) -> (LinearDynamics, Quadratic, StateVec) {
     let x_ref = (0..=N).map(|_| StateVec::from_fn(|_, _| rng.next())).collect();
     let u_ref = (0..N).map(|_| InputVec::from_fn(|_, _| rng.next())).collect();
     let x0 = StateVec::from_fn(|_, _| rng.next());
-    (LinearDynamics { a, b, c }, Quadratic { q, r, q_n, x_ref, u_ref }, x0)
+    (LinearDynamics { a, b, c, shape }, Quadratic { q, r, q_n, x_ref, u_ref }, x0)
 }
 
 fn wide_bounds() -> InputBounds {
@@ -129,8 +146,13 @@ fn dense_kkt_solve(
 
 #[test]
 fn linear_quadratic_solution_equals_the_dense_kkt_solution() {
-    for seed in [1, 2, 3] {
-        let (dynamics, cost, x0) = linear_problem(seed);
+    for (seed, shape) in [
+        (1, StateJacobianShape::Dense),
+        (2, StateJacobianShape::Dense),
+        (3, StateJacobianShape::Quadrotor),
+        (4, StateJacobianShape::Quadrotor),
+    ] {
+        let (dynamics, cost, x0) = linear_problem(seed, shape);
         let settings =
             SolverSettings { bounds: wide_bounds(), regularization: 0.0, ..SolverSettings::default() };
         let mut solver = Solver::<N>::new(settings).unwrap();
@@ -151,7 +173,7 @@ fn linear_quadratic_solution_equals_the_dense_kkt_solution() {
 
 #[test]
 fn kkt_residual_is_the_gradient_of_the_reduced_cost() {
-    let (dynamics, cost, x0) = linear_problem(7);
+    let (dynamics, cost, x0) = linear_problem(7, StateJacobianShape::Dense);
     let settings = SolverSettings { bounds: wide_bounds(), ..SolverSettings::default() };
     let mut solver = Solver::<N>::new(settings).unwrap();
     solver.set_inputs(|k| InputVec::repeat(0.1 * k as f32));

@@ -113,9 +113,15 @@ impl InstructionCounter {
             *sample = total / CALLS_PER_SAMPLE;
         }
         black_box(state);
-        samples.sort_unstable();
-        Summary { median: samples[SAMPLES / 2], min: samples[0], max: samples[SAMPLES - 1] }
+        summarize(&mut samples)
     }
+}
+
+/// Median (the upper one for an even count), minimum and maximum of `samples` (at least one), which
+/// it sorts.
+pub fn summarize(samples: &mut [u32]) -> Summary {
+    samples.sort_unstable();
+    Summary { median: samples[samples.len() / 2], min: samples[0], max: samples[samples.len() - 1] }
 }
 
 /// Runs `iterations` (at least 1) turns of a two-instruction loop (`subs`, `bne`).

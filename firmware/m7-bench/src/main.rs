@@ -10,6 +10,9 @@
 //! ```text
 //! calibration <iterations> <expected instructions> <measured instructions>
 //! row <operation> <median> <min> <max> <faults>     (instructions per call)
+//! instances <count> <source>                         (the embedded MPC instances)
+//! horizon <N> <median> <min> <max> <faults>          (instructions per MPCTC solve, over the instances)
+//! size <component> <type> <bytes>                    (`size_of` of a component's state on the target)
 //! stack <bytes used> <bytes available>               (high-water mark of the painted stack)
 //! done
 //! ```
@@ -26,6 +29,10 @@ mod estimator_ops;
 #[cfg(target_arch = "arm")]
 mod inner_ops;
 #[cfg(target_arch = "arm")]
+mod mpc_instances;
+#[cfg(target_arch = "arm")]
+mod mpc_ops;
+#[cfg(target_arch = "arm")]
 mod stack;
 
 #[cfg(not(target_arch = "arm"))]
@@ -40,9 +47,15 @@ fn main() {
 #[cfg(target_arch = "arm")]
 mod firmware {
     use crate::counter::{self, InstructionCounter, Summary};
-    use crate::{estimator_ops, inner_ops, stack};
+    use crate::{estimator_ops, inner_ops, mpc_instances, mpc_ops, stack};
+    use core::mem::size_of;
     use cortex_m_rt::entry;
     use cortex_m_semihosting::{debug, hprintln};
+    use cyb_core::allocation::WlsAllocation;
+    use cyb_core::control::inner::IndiController;
+    use cyb_core::control::mpc::{MAX_HORIZON, Solver};
+    use cyb_core::control::outer::MpcController;
+    use cyb_core::estimation::Eskf;
 
     fn row(prefix: &str, name: &str, s: &Summary, faults: u32) {
         hprintln!("row\t{}{}\t{}\t{}\t{}\t{}", prefix, name, s.median, s.min, s.max, faults);
@@ -65,6 +78,23 @@ mod firmware {
         for r in inner_ops::count(&counter) {
             row("", r.name, &r.summary, r.faults);
         }
+
+        hprintln!("instances\t{}\t{}", mpc_ops::INSTANCE_COUNT, mpc_instances::FILE.source);
+        let mpc = mpc_ops::count(&counter);
+        for h in &mpc.horizons {
+            let s = &h.summary;
+            hprintln!("horizon\t{}\t{}\t{}\t{}\t{}", h.horizon, s.median, s.min, s.max, h.faults);
+        }
+        for r in &mpc.rows {
+            row("", r.name, &r.summary, r.faults);
+        }
+
+        // The state each component keeps between calls (its struct, on this target).
+        hprintln!("size\tMPCTC\tMpcController\t{}", size_of::<MpcController>());
+        hprintln!("size\tMPCTC\tSolver<{}>\t{}", MAX_HORIZON, size_of::<Solver<MAX_HORIZON>>());
+        hprintln!("size\tESKF\tEskf\t{}", size_of::<Eskf>());
+        hprintln!("size\tINDI\tIndiController\t{}", size_of::<IndiController>());
+        hprintln!("size\tWLS\tWlsAllocation\t{}", size_of::<WlsAllocation>());
 
         let stack = stack::usage();
         hprintln!("stack\t{}\t{}", stack.used, stack.available);

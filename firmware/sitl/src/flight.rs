@@ -64,7 +64,8 @@ impl Default for FlightOptions {
                 inner: InnerKind::Indi,
                 estimator: EstimatorKind::Eskf,
             },
-            stack: StackConfig::default(),
+            // SITL solves in no simulated time; the board takes its solve time.
+            stack: StackConfig { emulate_solve_delay: true, ..StackConfig::default() },
             sim: SimConfig::default(),
             plant_errors: PlantErrors::NONE,
             plan: FlightPlanOptions::default(),

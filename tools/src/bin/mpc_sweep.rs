@@ -7,7 +7,8 @@
 //! of the planned path, over the mission segment. With `--check` it exits 1 unless every flight
 //! completes without a crash, the time-optimal missions' mean RMS is at most `--timeopt-max-m`, the
 //! mid missions' at most `--mid-max-m`, and (with a baseline) MPCTC's time-optimal RMS is at most
-//! `1/--min-ratio` of the baseline's on every time-optimal mission.
+//! `1/--min-ratio` of the baseline's on every time-optimal mission, and every MPCTC flight reaches
+//! `--min-vmax-mps`.
 
 use clap::Parser;
 use cyb_core::control::outer::MpcTuning;
@@ -52,6 +53,9 @@ struct Args {
     /// Smallest baseline/MPCTC RMS ratio on the time-optimal missions with --check.
     #[arg(long, default_value_t = 2.0)]
     min_ratio: f64,
+    /// With --check, every MPCTC flight must reach at least this speed [m/s] (0: no check).
+    #[arg(long, default_value_t = 0.0)]
+    min_vmax_mps: f64,
 }
 
 fn main() -> ExitCode {
@@ -191,7 +195,7 @@ fn run(args: Args) -> Result<bool, String> {
     let mut ok = true;
     let mut failures = Vec::new();
     println!(
-        "MPCTC over INDI and the ESKF (MoCap), seeds 1–{}; contour RMS in cm, mean over seeds (worst seed){}\n",
+        "MPCTC over INDI and the ESKF (MoCap indoors, RTK GNSS outdoors), seeds 1–{}; contour RMS in cm, mean over seeds (worst seed){}\n",
         args.seeds,
         baseline.map_or(String::new(), |b| format!("; baseline {}", b.name()))
     );
@@ -238,6 +242,10 @@ fn run(args: Args) -> Result<bool, String> {
         if bad > 0 {
             failures.push(format!("{name}: {bad} of {} flights crashed or did not complete", args.seeds));
         }
+        let slowest = rows.iter().map(|r| r.max_speed_mps).fold(f64::INFINITY, f64::min);
+        if slowest < args.min_vmax_mps {
+            failures.push(format!("{name}: top speed {slowest:.1} m/s < {} m/s", args.min_vmax_mps));
+        }
         match speed_of(&name) {
             "timeopt" if mean > args.timeopt_max_m => {
                 failures.push(format!("{name}: mean RMS {:.3} m > {:.3} m", mean, args.timeopt_max_m))
@@ -271,12 +279,15 @@ fn ablation(root: &Path, mpctc: &FlightOptions, jobs: usize) -> Result<bool, Str
     nmpc.selection.outer = OuterKind::Nmpc;
     let mut two = mpctc.clone();
     two.stack.mpc.iterations = 2;
+    let mut payload = mpctc.clone();
+    payload.plant_errors.payload_kg = 0.3 * payload.sim.vehicle.mass_kg as f64;
     let mut geometric = FlightOptions::default();
     geometric.selection.outer = OuterKind::Geometric;
     let variants = [
         ("MPCTC (contour cost, spatial sampler, 1 RTI iteration)", mpctc.clone()),
         ("→ time-sampled quadratic cost (NMPC)", nmpc),
         ("→ 2 Gauss–Newton iterations", two),
+        ("→ unknown payload, +30 % of the mass", payload),
         ("geometric + INDI (for reference)", geometric),
     ];
     let mut job_list = Vec::new();
@@ -288,7 +299,9 @@ fn ablation(root: &Path, mpctc: &FlightOptions, jobs: usize) -> Result<bool, Str
     }
     let reports = fly_all(&job_list, jobs)?;
     println!("Controller ablation on the figure-8 (seed 1), contour error in cm\n");
-    println!("| configuration | RMS | Δ | p95 | max | lag rms [ms] | completed | saturated allocations |");
+    println!(
+        "| configuration | RMS | Δ | p95 | max | lag rms [ms] | completed | saturated allocations (whole flight) |"
+    );
     println!("|---|---:|---:|---:|---:|---:|---|---:|");
     for (si, speed) in ["mid", "timeopt"].iter().enumerate() {
         println!("| *{speed}* | | | | | | | |");

@@ -18,11 +18,23 @@
 //! ```
 //!
 //! Each `J(·) M` is done block by block ([`ContinuousJacobian::times`]); that is the cost that
-//! dominates a linearisation.
+//! dominates a linearisation. Nothing in `f` depends on the position, so `∂F/∂p = [I; 0; 0]`
+//! exactly and the sensitivities carry only the 11 other columns `(q, v, T, ω)`.
 
-use super::layout::{InputVec, MatXU, MatXX, NU, NX, Q, StateVec};
+use super::layout::{InputVec, MatXU, MatXX, NU, NX, Q, StateVec, V};
 use super::model::QuadrotorModel;
 use nalgebra::{Matrix4, SMatrix, Vector4};
+
+/// Which entries of `A = ∂F/∂x` can be non-zero, so the Riccati sweep can skip the rest.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StateJacobianShape {
+    /// Any.
+    Dense,
+    /// The quadrotor's, over the blocks `(p, q, v)`: nothing depends on the position and the
+    /// attitude depends on neither position nor velocity, so
+    /// `A = [[I, A_pq, A_pv], [0, A_qq, 0], [0, A_vq, A_vv]]`.
+    Quadrotor,
+}
 
 /// Discrete dynamics.
 pub trait Dynamics {
@@ -30,6 +42,10 @@ pub trait Dynamics {
     fn step(&self, x: &StateVec, u: &InputVec) -> StateVec;
     /// `F(x, u)`, `∂F/∂x` and `∂F/∂u`.
     fn linearize(&self, x: &StateVec, u: &InputVec) -> (StateVec, MatXX, MatXU);
+    /// The sparsity every `∂F/∂x` of these dynamics has.
+    fn state_jacobian_shape(&self) -> StateJacobianShape {
+        StateJacobianShape::Dense
+    }
 }
 
 /// RK4 on the quadrotor model with quaternion normalisation (module docs).
@@ -41,7 +57,11 @@ pub struct Rk4Quadrotor {
     pub dt_s: f32,
 }
 
-type Sensitivity = SMatrix<f32, NX, { NX + NU }>;
+/// Columns of the sensitivities: `q` (4), `v` (3), then the inputs `T`, `ω` (4).
+const SENS: usize = 4 + 3 + NU;
+/// First input column of the sensitivities.
+const SENS_U: usize = 7;
+type Sensitivity = SMatrix<f32, NX, SENS>;
 
 impl Rk4Quadrotor {
     /// One RK4 step of `dt_s` (any length: the delay compensation predicts over a solve time).
@@ -64,15 +84,35 @@ impl Dynamics for Rk4Quadrotor {
 
     fn linearize(&self, x: &StateVec, u: &InputVec) -> (StateVec, MatXX, MatXU) {
         let h = self.dt_s;
+        // E = ∂x/∂(q, v): ones at (Q + i, i) and (V + i, 4 + i).
         let mut e = Sensitivity::zeros();
-        e.fixed_columns_mut::<NX>(0).fill_with_identity();
+        for i in 0..4 {
+            e[(Q + i, i)] = 1.0;
+        }
+        for i in 0..3 {
+            e[(V + i, 4 + i)] = 1.0;
+        }
         let stage = |x: &StateVec, seed: &Sensitivity| {
             let (k, j) = self.model.linearize(x, u);
             let mut d = j.times(seed);
-            j.add_input_jacobian(&mut d);
+            j.add_input_jacobian(&mut d, SENS_U);
             (k, d)
         };
-        let (k1, d1) = stage(x, &e);
+        // D₁ = J(x) E needs no product: E only picks the q and v columns of J.
+        let (k1, d1) = {
+            let (k, j) = self.model.linearize(x, u);
+            let mut d = Sensitivity::zeros();
+            for i in 0..3 {
+                d[(i, 4 + i)] = 1.0;
+            }
+            d.fixed_view_mut::<4, 4>(Q, 0).copy_from(&j.kin_q);
+            d.fixed_view_mut::<3, 4>(V, 0).copy_from(&j.acc_q);
+            if let Some(acc_v) = &j.acc_v {
+                d.fixed_view_mut::<3, 3>(V, 4).copy_from(acc_v);
+            }
+            j.add_input_jacobian(&mut d, SENS_U);
+            (k, d)
+        };
         let (k2, d2) = stage(&(x + k1 * (0.5 * h)), &(e + d1 * (0.5 * h)));
         let (k3, d3) = stage(&(x + k2 * (0.5 * h)), &(e + d2 * (0.5 * h)));
         let (k4, d4) = stage(&(x + k3 * h), &(e + d3 * h));
@@ -85,7 +125,14 @@ impl Dynamics for Rk4Quadrotor {
             let rows = proj * s.fixed_rows::<4>(Q);
             s.fixed_rows_mut::<4>(Q).copy_from(&rows);
         }
-        (next, s.fixed_columns::<NX>(0).into_owned(), s.fixed_columns::<NU>(NX).into_owned())
+        let mut a = MatXX::identity();
+        a.fixed_columns_mut::<4>(Q).copy_from(&s.fixed_columns::<4>(0));
+        a.fixed_columns_mut::<3>(V).copy_from(&s.fixed_columns::<3>(4));
+        (next, a, s.fixed_columns::<NU>(SENS_U).into_owned())
+    }
+
+    fn state_jacobian_shape(&self) -> StateJacobianShape {
+        StateJacobianShape::Quadrotor
     }
 }
 
@@ -111,6 +158,8 @@ pub struct LinearDynamics {
     pub b: MatXU,
     /// `c`.
     pub c: StateVec,
+    /// The shape `A` is declared to have (it must have it).
+    pub shape: StateJacobianShape,
 }
 
 impl Dynamics for LinearDynamics {
@@ -119,6 +168,9 @@ impl Dynamics for LinearDynamics {
     }
     fn linearize(&self, x: &StateVec, u: &InputVec) -> (StateVec, MatXX, MatXU) {
         (self.step(x, u), self.a, self.b)
+    }
+    fn state_jacobian_shape(&self) -> StateJacobianShape {
+        self.shape
     }
 }
 

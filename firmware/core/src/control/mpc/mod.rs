@@ -30,7 +30,7 @@ pub mod workspace;
 
 pub use bound_penalty::InputBounds;
 pub use cost::{Cost, StageQuadratic, TerminalQuadratic};
-pub use dynamics::{Dynamics, LinearDynamics, Rk4Quadrotor};
+pub use dynamics::{Dynamics, LinearDynamics, Rk4Quadrotor, StateJacobianShape};
 pub use layout::{InputVec, NU, NX, StateVec};
 pub use model::{DragModel, QuadrotorModel};
 pub use settings::{SettingsError, SolverSettings};

@@ -81,11 +81,11 @@ impl ContinuousJacobian {
         out
     }
 
-    /// Adds `∂f/∂u` to the columns `NX..NX + NU` of an `NX × (NX + NU)` matrix.
-    pub fn add_input_jacobian(&self, out: &mut SMatrix<f32, NX, { NX + 4 }>) {
-        let mut rate_cols = out.fixed_view_mut::<4, 3>(Q, NX + RATES);
+    /// Adds `∂f/∂u` to the columns `first..first + NU` of an `NX × C` matrix.
+    pub fn add_input_jacobian<const C: usize>(&self, out: &mut SMatrix<f32, NX, C>, first: usize) {
+        let mut rate_cols = out.fixed_view_mut::<4, 3>(Q, first + RATES);
         rate_cols += self.kin_rate;
-        let mut thrust_col = out.fixed_view_mut::<3, 1>(V, NX + THRUST);
+        let mut thrust_col = out.fixed_view_mut::<3, 1>(V, first + THRUST);
         thrust_col += self.acc_thrust;
     }
 
@@ -219,7 +219,7 @@ mod tests {
             let a = j.state_matrix();
             let mut full = SMatrix::<f32, NX, { NX + 4 }>::zeros();
             full.fixed_columns_mut::<NX>(0).copy_from(&a);
-            j.add_input_jacobian(&mut full);
+            j.add_input_jacobian(&mut full, NX);
             for i in 0..NX + NU {
                 let h = 1e-3;
                 let (mut xp, mut xm, mut up, mut um) = (x, x, u, u);

@@ -12,7 +12,7 @@
 
 use super::cache::Cache;
 use super::cost::Cost;
-use super::dynamics::Dynamics;
+use super::dynamics::{Dynamics, StateJacobianShape};
 use super::forward::forward_sweep;
 use super::layout::{InputVec, StateVec};
 use super::linearization::linearize;
@@ -115,7 +115,7 @@ impl<const N: usize> Solver<N> {
             if iteration > 0 {
                 cost_now = linearize(&mut self.solution, &mut self.cache, dynamics, cost, &settings);
             }
-            let Some((kkt, mu)) = self.factorize(h, &settings) else {
+            let Some((kkt, mu)) = self.factorize(h, dynamics.state_jacobian_shape(), &settings) else {
                 return self.fail(report, SolveStatus::Singular, &saved);
             };
             report.kkt = kkt;
@@ -145,10 +145,15 @@ impl<const N: usize> Solver<N> {
     }
 
     /// The backward sweep, raising `μ` ×10 until `Q_uu` factorises: `(kkt, μ)`, or `None`.
-    fn factorize(&mut self, h: usize, settings: &SolverSettings) -> Option<(f32, f32)> {
+    fn factorize(
+        &mut self,
+        h: usize,
+        shape: StateJacobianShape,
+        settings: &SolverSettings,
+    ) -> Option<(f32, f32)> {
         let mut mu = settings.regularization;
         loop {
-            if let Ok(kkt) = backward_sweep(h, &self.cache, mu, &mut self.workspace) {
+            if let Ok(kkt) = backward_sweep(h, &self.cache, shape, mu, &mut self.workspace) {
                 return Some((kkt, mu));
             }
             mu = (mu * 10.0).max(1e-6);

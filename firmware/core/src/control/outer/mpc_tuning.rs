@@ -3,6 +3,11 @@
 
 use crate::control::mpc::TrackingWeights;
 
+/// The time one N = 20 MPCTC solve takes on the board [µs]: the instructions `cyb-m7-count` counts
+/// under QEMU for it (834 k, `tools/m7-baseline.json`) at the STM32H743's 480 MHz, one instruction
+/// per cycle. A test in `tools/` keeps it within 10 % of the baseline.
+pub const M7_SOLVE_US: u32 = 1740;
+
 /// Tuning shared by MPCTC and the rigid-body NMPC.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MpcTuning {
@@ -44,7 +49,7 @@ impl Default for MpcTuning {
             bound_penalty: 1000.0,
             drag: true,
             failure_limit: 3,
-            solve_delay_us: 0,
+            solve_delay_us: M7_SOLVE_US,
             thrust_lag_compensation: 1.0,
             command_phase: -0.5,
         }
