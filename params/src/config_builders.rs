@@ -133,6 +133,9 @@ impl ParamSnapshot {
         t.failure_limit = self.get_i32(P::MpcFailLimit) as u8;
         t.solve_delay_us = self.get_i32(P::MpcSolveUs) as u32;
         t.thrust_lag_compensation = self.get(P::MpcThrLagComp);
+        t.thrust_fraction = self.get(P::MpcThrFrac);
+        t.rate_fraction = self.get(P::MpcRateFrac);
+        t.penalty_margin = self.get(P::MpcBoundMargin);
         t
     }
 

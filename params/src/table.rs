@@ -214,7 +214,16 @@ define_params! {
             "Scale s_N of the terminal cost: the state part of the stage cost (position, velocity, attitude) at the last stage, times this. Raising it makes each plan end on the reference, which steadies a short horizon; too high and the plans turn abrupt.";
         MpcWBound = "MPC_W_BOUND", Float, [0.0, 1000000.0], "", reboot: false,
             default: d.stack.mpc.bound_penalty,
-            "Weight of the cubic penalty on inputs (collective thrust, body rates) that come closer to the vehicle's limits than 5 % of their range. Raising it keeps plans further from saturation, so the clamp rarely cuts a command, at the price of tracking near the limits; 0 leaves only the clamp.";
+            "Weight of the cubic penalty on inputs (collective thrust, body rates) that come closer to their bounds than MPC_BOUND_MARGIN of their range. Raising it keeps plans further from saturation, so the clamp rarely cuts a command, at the price of tracking near the limits; 0 leaves only the clamp.";
+        MpcThrFrac = "MPC_THR_FRAC", Float, [0.2, 1.0], "", reboot: false,
+            default: d.stack.mpc.thrust_fraction,
+            "Upper bound of the MPCs' collective thrust, as a fraction of the vehicle's full collective thrust (the lower bound is the rotors' idle thrust). Lowering it keeps headroom for the inner loop's attitude control at the price of climb and turn authority.";
+        MpcRateFrac = "MPC_RATE_FRAC", Float, [0.1, 1.0], "", reboot: false,
+            default: d.stack.mpc.rate_fraction,
+            "Bound of the MPCs' body-rate commands, as a fraction of the vehicle's body-rate limits on each axis. Lowering it gives gentler attitude motion.";
+        MpcBoundMargin = "MPC_BOUND_MARGIN", Float, [0.0, 0.45], "", reboot: false,
+            default: d.stack.mpc.penalty_margin,
+            "Where the cubic bound penalty starts, as a fraction of each input's range inside its bounds (the forward sweep clamps at the bounds themselves). A wider margin bends plans away from saturation earlier.";
         MpcHorizon = "MPC_HORIZON", Int, [1.0, MAX_HORIZON as f32], "stages", reboot: false,
             default: d.stack.mpc.horizon as f32,
             "Prediction horizon, in stages of the MPCs' fixed stage length (`MPC_DT_S`, 50 ms): 20 looks 1 s ahead. A longer horizon anticipates corners and braking earlier; each solve costs time in proportion to it.";

@@ -179,8 +179,15 @@ fn settings_for(vehicle: &VehicleParams, tuning: &MpcTuning) -> Result<SolverSet
     if !(tuning.command_phase.is_finite() && (-1.0..=1.0).contains(&tuning.command_phase)) {
         return Err("command_phase");
     }
+    let fraction_ok = |f: f32, lo: f32| f.is_finite() && (lo..=1.0).contains(&f);
+    if !fraction_ok(tuning.thrust_fraction, 0.2) {
+        return Err("thrust_fraction");
+    }
+    if !fraction_ok(tuning.rate_fraction, 0.1) {
+        return Err("rate_fraction");
+    }
     let n = vehicle.rotor_count as f32;
-    let rate = vehicle.max_body_rate_radps;
+    let rate = vehicle.max_body_rate_radps * tuning.rate_fraction;
     let settings = SolverSettings {
         horizon: tuning.horizon,
         dt_s: MPC_DT_S,
@@ -189,8 +196,14 @@ fn settings_for(vehicle: &VehicleParams, tuning: &MpcTuning) -> Result<SolverSet
         bound_penalty: tuning.bound_penalty,
         bounds: InputBounds {
             lower: InputVec::new(n * vehicle.motor.min_thrust_n(), -rate.x, -rate.y, -rate.z),
-            upper: InputVec::new(vehicle.max_collective_thrust_n(), rate.x, rate.y, rate.z),
+            upper: InputVec::new(
+                vehicle.max_collective_thrust_n() * tuning.thrust_fraction,
+                rate.x,
+                rate.y,
+                rate.z,
+            ),
         },
+        penalty_margin: tuning.penalty_margin,
         ..SolverSettings::default()
     };
     settings.validate(MAX_HORIZON).map_err(|e| e.field)?;

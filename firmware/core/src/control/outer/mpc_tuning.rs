@@ -37,6 +37,14 @@ pub struct MpcTuning {
     /// value at the stage's middle; the inner loop gets a new command every outer tick, so the value
     /// due now is about half a stage before it (`−0.5`).
     pub command_phase: f32,
+    /// Upper thrust bound, as a fraction of the vehicle's full collective thrust (the lower bound
+    /// is the rotors' idle thrust).
+    pub thrust_fraction: f32,
+    /// Body-rate bounds, as a fraction of the vehicle's body-rate limits.
+    pub rate_fraction: f32,
+    /// Where the cubic bound penalty starts, as a fraction of each input's range inside its bounds
+    /// ([`crate::control::mpc::SolverSettings::penalty_margin`]).
+    pub penalty_margin: f32,
 }
 
 impl Default for MpcTuning {
@@ -52,6 +60,9 @@ impl Default for MpcTuning {
             solve_delay_us: M7_SOLVE_US,
             thrust_lag_compensation: 1.0,
             command_phase: -0.5,
+            thrust_fraction: 1.0,
+            rate_fraction: 1.0,
+            penalty_margin: 0.05,
         }
     }
 }
