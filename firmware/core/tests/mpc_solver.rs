@@ -303,6 +303,12 @@ fn bounds_hold_and_bad_input_keeps_the_plan() {
     let report = solver.solve(&bad, &dynamics, &cost);
     assert_eq!(report.status, SolveStatus::NonFinite);
     assert_eq!(solver.solution().u, kept);
+    // A finite state whose rollout overflows f32 fails inside the iteration, and still keeps it.
+    let mut wild = x0;
+    wild[V] = 1e20;
+    let report = solver.solve(&wild, &dynamics, &cost);
+    assert_eq!(report.status, SolveStatus::NonFinite);
+    assert_eq!(solver.solution().u, kept);
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! One headless SITL flight: takeoff → hover → mission → land, in lockstep.
 
-use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample};
+use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample, time_lag};
 use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
 use crate::report::{EstimationSummary, EstimatorReport, FlightReport, IndiReport, PlantErrorsReport};
 use crate::sensor_feed::{SensorFeed, feed_truth};
@@ -314,7 +314,8 @@ pub fn fly(
     let errors_true: Vec<f64> = truth_positions.iter().map(|p| path.distance_m(p)).collect();
     let stats = ErrorStats::of(&errors);
     let stats_true = ErrorStats::of(&errors_true);
-    let (lag_rms_s, lag_max_s) = time_lag(&path, plan, &estimated, &estimated_at);
+    let (lag_rms_s, lag_max_s) =
+        time_lag(&path, plan.mission_start_s, plan.mission_end_s, &estimated, &estimated_at);
     let crash = sim.crash();
     let sel = options.selection;
     let report = FlightReport {
@@ -454,28 +455,6 @@ fn estimator_view(stack: &FlightStack) -> Option<(StateSample, Option<Covariance
 
 /// The mission segment of the plan as a polyline sampled every millisecond, and its largest
 /// planned speed [m/s], from one pass over the samples.
-/// The time lag behind the plan: each estimate's clock time minus the plan time of its nearest path
-/// point, the nearest point found by a monotone alignment (each search starts at the previous match
-/// and looks at most half a second ahead), so a lagging vehicle is not matched to a later crossing
-/// of the path. RMS and largest magnitude [s].
-fn time_lag(path: &PlannedPath, plan: &FlightPlan, estimated: &[Vector3<f64>], at: &[f64]) -> (f64, f64) {
-    let (t0, t1) = (plan.mission_start_s, plan.mission_end_s);
-    let steps = (path.len().max(2) - 1) as f64;
-    let dt = (t1 - t0) / steps;
-    let window = (0.5 / dt.max(1e-6)) as usize;
-    let mut index = 0;
-    let mut sum_sq = 0.0;
-    let mut max: f64 = 0.0;
-    for (p, t) in estimated.iter().zip(at) {
-        index = path.nearest_index_after(p, index, window);
-        let lag = t - (t0 + index as f64 * dt);
-        sum_sq += lag * lag;
-        max = max.max(lag.abs());
-    }
-    let n = estimated.len().max(1) as f64;
-    ((sum_sq / n).sqrt(), max)
-}
-
 fn mission_path(plan: &FlightPlan) -> (PlannedPath, f64) {
     let (t0, t1) = (plan.mission_start_s, plan.mission_end_s);
     let n = ((t1 - t0) / 1e-3).ceil().max(1.0) as usize;

@@ -228,7 +228,7 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
     };
     // The parameter table's values over the fly mode's own stack settings. With no assignment this
     // is `StackConfig::default()`, as before, except that each MPC command is held back by its solve
-    // time (MPC_SOLVE_US, 0 by default) as on the board.
+    // time (MPC_SOLVE_US, the Cortex-M7 figure by default) as on the board.
     let mut assignments = args.params.iter().map(|t| Assignment::param(t)).collect::<Result<Vec<_>, _>>()?;
     if let Some(us) = &args.mpc_solve_us {
         assignments.push(Assignment::mpc_solve_us(us));

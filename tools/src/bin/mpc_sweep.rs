@@ -99,6 +99,7 @@ fn tuned(base: &FlightOptions, tune: &[String]) -> Result<FlightOptions, String>
             "solve_us" => t.solve_delay_us = v as u32,
             "lag_comp" => t.thrust_lag_compensation = v,
             "phase" => t.command_phase = v,
+            "accel_ff" => t.accel_feedforward = v,
             "mpc_hz" => o.stack.mpc_rate_hz = v,
             "max_lag" => o.stack.spatial_sampler.max_lag_s = v,
             other => return Err(format!("--tune '{item}': no field '{other}'")),

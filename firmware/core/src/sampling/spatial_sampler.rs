@@ -143,7 +143,8 @@ impl Sampler for SpatialSampler {
         } else {
             lo
         };
-        tau = tau.clamp(clock - c.max_lag_s, clock + c.max_lag_s).max(lo).min(end);
+        // `max`/`min`, not `clamp`: a bad configured lag (negative, NaN) must not panic every tick.
+        tau = tau.max(clock - c.max_lag_s).min(clock + c.max_lag_s).max(lo).min(end);
         self.progress_s = tau;
         Reference { time: now, trajectory_time_s: tau, flat: trajectory.evaluate(tau) }
     }
@@ -245,14 +246,32 @@ mod tests {
             last = s.sample(&Line, ms(t), &at(Vec3::new(0.0, 0.0, 1.0))).trajectory_time_s;
         }
         assert!((last - 2.5).abs() < 0.02, "{last}");
-        // A vehicle that hurries to the end cannot pull progress more than the largest lag ahead of
-        // the clock, and progress stops exactly at the end.
-        let ahead = s.sample(&Line, ms(3010), &at(Vec3::new(8.0, 0.0, 1.0))).trajectory_time_s;
-        assert!(ahead <= 3.01 + 0.5 + 1e-4, "{ahead}");
-        for t in (3020..=7000).step_by(10) {
+        // Progress stops exactly at the end.
+        for t in (3010..=7000).step_by(10) {
             last = s.sample(&Line, ms(t), &at(Vec3::new(8.0, 0.0, 1.0))).trajectory_time_s;
         }
         assert_eq!(last, 5.0);
+    }
+
+    #[test]
+    fn a_vehicle_ahead_cannot_pull_progress_more_than_the_largest_lag_ahead_of_the_clock() {
+        // Progress at 1 s, the vehicle already at the end of the moving part: the projection wants
+        // τ = 4.5 and the rate cap alone would allow 1 + 2·t, so the lead cap is what binds.
+        let mut s = SpatialSampler::new(SpatialSamplerConfig::default(), ms(0));
+        s.resume(ms(0), 1.0);
+        let mut last = 0.0;
+        for t in (1000..=2500).step_by(10) {
+            last = s.sample(&Line, ms(t), &at(Vec3::new(8.0, 0.0, 1.0))).trajectory_time_s;
+        }
+        assert!((last - 3.0).abs() < 1e-3, "{last}: 0.5 s ahead of the clock at 2.5 s");
+    }
+
+    #[test]
+    fn a_bad_lag_setting_does_not_panic() {
+        let config = SpatialSamplerConfig { max_lag_s: f32::NAN, ..SpatialSamplerConfig::default() };
+        let mut s = SpatialSampler::new(config, ms(0));
+        let r = s.sample(&Line, ms(10), &at(Vec3::new(0.0, 0.0, 1.0)));
+        assert!(r.trajectory_time_s.is_finite());
     }
 
     #[test]

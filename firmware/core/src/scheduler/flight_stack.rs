@@ -305,6 +305,7 @@ impl FlightStack {
         self.inner.as_dyn_mut().reset();
         self.allocation.reset();
         self.active = ActivePlan::None;
+        self.pending = None;
         self.next_outer = now;
         self.next_inner = now;
         self.last_inner = None;
@@ -316,6 +317,7 @@ impl FlightStack {
     pub fn kill(&mut self, now: TimeUs) {
         self.supervisor.disarm(now);
         self.active = ActivePlan::None;
+        self.pending = None;
     }
 
     /// Disarms. On the ground (idle, or resting at the end of a landing) it always may; in the air
@@ -483,11 +485,11 @@ impl FlightStack {
     /// changed.
     pub fn retune(&mut self, config: &StackConfig) -> Result<(), &'static str> {
         config.allocation.validate().map_err(|e| e.field)?;
-        // Checked on a copy first, so a refusal leaves the flying controller untouched.
-        let mut outer = self.outer.clone();
-        outer.set_mpc_tuning(&config.mpc)?;
+        // Checked before anything changes, so a refusal leaves the flying controller untouched.
+        config.mpc.solver_settings(&self.vehicle)?;
         self.inner.retune(&config.inner)?;
-        self.outer = outer;
+        // Checked above, so this cannot fail.
+        let _ = self.outer.set_mpc_tuning(&config.mpc);
         self.config.mpc = config.mpc;
         // Validated above, so this cannot fail.
         let _ = self.allocation.set_config(config.allocation);
@@ -660,6 +662,7 @@ impl FlightStack {
         let Some(traj) = plan_of(self.active, &self.onboard, &self.loaded) else {
             // Idle on the ground: the rotors idle until a takeoff or a trajectory.
             self.thrust_rates = ThrustRates { time: now, ..ThrustRates::default() };
+            self.pending = None;
             return;
         };
         let duration_s = traj.duration_s();
@@ -731,6 +734,8 @@ impl FlightStack {
         if done && on_ground && height <= self.config.supervisor.spool_down_height_m {
             bump(&mut self.counters.spool_down_ticks);
             self.thrust_rates = ThrustRates { time: now, ..ThrustRates::default() };
+            // A command still waiting for its solve time must not end the spool-down.
+            self.pending = None;
         }
     }
 
@@ -1227,13 +1232,13 @@ mod tests {
     #[test]
     fn a_failed_mpc_latches_the_geometric_fallback_until_selected_again() {
         let mut s = mpc_flying(StackConfig::default());
-        let mut t = 0;
-        let mut tick = |s: &mut FlightStack, z: f32| {
-            let mut st = at_rest(TimeUs(t), 0.0);
+        let t = core::cell::Cell::new(0u64);
+        let tick = |s: &mut FlightStack, z: f32| {
+            let mut st = at_rest(TimeUs(t.get()), 0.0);
             st.position_m = Vec3::new(0.0, 0.0, z);
             s.on_ground_truth(&st);
-            s.tick(TimeUs(t));
-            t += 10_000;
+            s.tick(TimeUs(t.get()));
+            t.set(t.get() + 10_000);
         };
         tick(&mut s, 0.0);
         assert_eq!(s.counters().outer_fallbacks, 0);
@@ -1250,6 +1255,18 @@ mod tests {
         s.select(OuterKind::Mpctc, InnerKind::Pid).unwrap();
         tick(&mut s, 0.2);
         assert_eq!(s.counters().outer_fallbacks, after_fault + 2);
+        // So does re-arming after another latch.
+        tick(&mut s, 1e19);
+        tick(&mut s, 0.2);
+        assert_eq!(s.counters().outer_fallbacks, after_fault + 4);
+        let now = TimeUs(t.get());
+        s.kill(now);
+        s.on_ground_truth(&at_rest(now, 0.0));
+        s.arm(now).unwrap();
+        s.takeoff(now, Some(1.0)).unwrap();
+        tick(&mut s, 0.0);
+        tick(&mut s, 0.05);
+        assert_eq!(s.counters().outer_fallbacks, after_fault + 4);
     }
 
     /// MPCTC samples the loaded trajectory spatially: a vehicle that lags its plan by 0.3 s is given

@@ -12,5 +12,5 @@ mod mpc_tuning;
 pub use geometric::GeometricController;
 pub use geometric_gains::GeometricGains;
 #[cfg(any(feature = "outer-mpctc", feature = "outer-nmpc"))]
-pub use mpc_controller::{MPC_DT_S, MpcController, MpcProblem};
-pub use mpc_tuning::{M7_SOLVE_US, MpcTuning};
+pub use mpc_controller::{MpcController, MpcProblem};
+pub use mpc_tuning::{M7_SOLVE_US, MPC_DT_S, MpcTuning};

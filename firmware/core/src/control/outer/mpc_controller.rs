@@ -7,19 +7,22 @@
 //! 2. warm-starts from the previous plan shifted by the time since it was made (cold: the
 //!    references' feed-forward);
 //! 3. predicts the initial state over the solve delay with the command in force, and solves;
-//! 4. commands `u₀` (rates, and the thrust led by `c τ_m` along the plan's slope), with the plan's
-//!    rate change `(ω₁ − ω₀)/dt` as angular-acceleration feed-forward.
+//! 4. commands the plan read half a stage before `u₀` ([`MpcTuning::command_phase`]: `u₀` is a
+//!    stage average, so the value due now is extrapolated back along `u₁ − u₀`), with the thrust led
+//!    by `c τ_m` along the plan's slope and the plan's rate change `(ω₁ − ω₀)/dt` as
+//!    angular-acceleration feed-forward.
 //!
 //! A failed solve flies the shifted previous plan. [`MpcTuning::failure_limit`] consecutive failures,
-//! or any non-finite command, latch a fault: every later update returns it (the stack then flies its
-//! geometric fallback and the endpoint reports it) until [`OuterController::reset`].
+//! a non-finite solve or a non-finite command latch a fault: every later update returns it (the stack
+//! then flies its geometric fallback and the endpoint reports it) until [`OuterController::reset`]
+//! (re-arming, or selecting the controller again).
 
-use super::mpc_tuning::MpcTuning;
+use super::mpc_tuning::{MPC_DT_S, MpcTuning};
 use crate::control::flatness::flat_to_attitude;
 use crate::control::mpc::layout::{attitude_wxyz, pack_state, unpack_input};
 use crate::control::mpc::{
-    InputBounds, InputVec, MAX_HORIZON, PositionCost, QuadrotorModel, Rk4Quadrotor, SolveReport, SolveStatus,
-    Solver, SolverSettings, StageReference, StateVec, TrackingCost,
+    InputVec, MAX_HORIZON, PositionCost, QuadrotorModel, Rk4Quadrotor, SolveReport, SolveStatus, Solver,
+    StageReference, StateVec, TrackingCost,
 };
 use crate::frames::{Attitude, Body, Vec3};
 use crate::graph::{ControlFault, OuterController, OuterDiagnostics, ReferenceSampling, Trajectory};
@@ -58,14 +61,11 @@ pub struct MpcController {
     problem: MpcProblem,
 }
 
-/// Stage length of both MPC loops [s].
-pub const MPC_DT_S: f32 = 0.05;
-
 impl MpcController {
     /// A controller for `vehicle` with the position cost `mode` (contour for MPCTC, quadratic for
     /// the NMPC); `Err` names the refused tuning field.
     pub fn new(vehicle: VehicleParams, tuning: MpcTuning, mode: PositionCost) -> Result<Self, &'static str> {
-        let settings = settings_for(&vehicle, &tuning)?;
+        let settings = tuning.solver_settings(&vehicle)?;
         let solver = Solver::new(settings).map_err(|e| e.field)?;
         Ok(Self {
             vehicle,
@@ -99,7 +99,7 @@ impl MpcController {
     /// Applies `tuning` before the next solve, keeping the warm start; `Err` names the refused field
     /// and nothing changes.
     pub fn set_tuning(&mut self, tuning: MpcTuning) -> Result<(), &'static str> {
-        let settings = settings_for(&self.vehicle, &tuning)?;
+        let settings = tuning.solver_settings(&self.vehicle)?;
         self.solver.set_settings(settings).map_err(|e| e.field)?;
         self.cost.set_weights(tuning.weights);
         self.dynamics.model = QuadrotorModel::of_vehicle(&self.vehicle, tuning.drag);
@@ -162,52 +162,6 @@ impl MpcController {
         self.latched = Some(fault);
         Err(fault)
     }
-}
-
-/// The solver settings a tuning implies for `vehicle`.
-fn settings_for(vehicle: &VehicleParams, tuning: &MpcTuning) -> Result<SolverSettings, &'static str> {
-    if let Some(field) = tuning.weights.invalid_field() {
-        return Err(field);
-    }
-    if tuning.failure_limit == 0 {
-        return Err("failure_limit");
-    }
-    if !(tuning.thrust_lag_compensation.is_finite() && (0.0..=2.0).contains(&tuning.thrust_lag_compensation))
-    {
-        return Err("thrust_lag_compensation");
-    }
-    if !(tuning.command_phase.is_finite() && (-1.0..=1.0).contains(&tuning.command_phase)) {
-        return Err("command_phase");
-    }
-    let fraction_ok = |f: f32, lo: f32| f.is_finite() && (lo..=1.0).contains(&f);
-    if !fraction_ok(tuning.thrust_fraction, 0.2) {
-        return Err("thrust_fraction");
-    }
-    if !fraction_ok(tuning.rate_fraction, 0.1) {
-        return Err("rate_fraction");
-    }
-    let n = vehicle.rotor_count as f32;
-    let rate = vehicle.max_body_rate_radps * tuning.rate_fraction;
-    let settings = SolverSettings {
-        horizon: tuning.horizon,
-        dt_s: MPC_DT_S,
-        max_iterations: tuning.iterations,
-        regularization: tuning.regularization,
-        bound_penalty: tuning.bound_penalty,
-        bounds: InputBounds {
-            lower: InputVec::new(n * vehicle.motor.min_thrust_n(), -rate.x, -rate.y, -rate.z),
-            upper: InputVec::new(
-                vehicle.max_collective_thrust_n() * tuning.thrust_fraction,
-                rate.x,
-                rate.y,
-                rate.z,
-            ),
-        },
-        penalty_margin: tuning.penalty_margin,
-        ..SolverSettings::default()
-    };
-    settings.validate(MAX_HORIZON).map_err(|e| e.field)?;
-    Ok(settings)
 }
 
 impl OuterController for MpcController {
@@ -275,10 +229,13 @@ impl OuterController for MpcController {
         if !command.iter().all(|v| v.is_finite()) {
             return self.latch(ControlFault::NonFiniteOutput);
         }
-        self.last_command = u0;
+        // What flies until the next command: the delay prediction integrates this.
+        self.last_command = command;
         let (thrust, rate) = unpack_input(&command);
-        let (_, next_rate) = unpack_input(&u1);
-        let accel: Vec3<Body> = if h > 1 { (next_rate - rate) * (1.0 / MPC_DT_S) } else { Vec3::zeros() };
+        let (_, rate0) = unpack_input(&u0);
+        let (_, rate1) = unpack_input(&u1);
+        let ff = self.tuning.accel_feedforward / MPC_DT_S;
+        let accel: Vec3<Body> = if h > 1 { (rate1 - rate0) * ff } else { Vec3::zeros() };
         Ok(ThrustRates {
             time: now,
             collective_thrust_n: thrust,

@@ -1,7 +1,11 @@
 //! Tuning of the MPC outer loops (always compiled: the stack's configuration carries it, whichever
 //! outer loops are built in). Every field is a run-time parameter (`MPC_*`), applied between solves.
 
-use crate::control::mpc::TrackingWeights;
+use crate::control::mpc::{InputBounds, InputVec, MAX_HORIZON, SolverSettings, TrackingWeights};
+use crate::vehicle::VehicleParams;
+
+/// Stage length of both MPC loops [s].
+pub const MPC_DT_S: f32 = 0.05;
 
 /// The time one N = 20 MPCTC solve takes on the board [µs]: the instructions `cyb-m7-count` counts
 /// under QEMU for it (834 k, `tools/m7-baseline.json`) at the STM32H743's 480 MHz, one instruction
@@ -32,11 +36,14 @@ pub struct MpcTuning {
     /// Scale of the collective's motor-lag lead (1 = the vehicle's motor time constant): the
     /// command leads the plan's thrust by `c τ_m` along its slope, as the geometric controller's.
     pub thrust_lag_compensation: f32,
-    /// Where in the plan the command is read, in stages from `u₀` (linearly between stage inputs):
+    /// Where in the plan the command is read, in stages from `u₀` (along `u₁ − u₀`; negative
+    /// values extrapolate before `u₀`):
     /// each planned input holds for a whole stage, so it is the *average* the stage needs, about the
     /// value at the stage's middle; the inner loop gets a new command every outer tick, so the value
     /// due now is about half a stage before it (`−0.5`).
     pub command_phase: f32,
+    /// Scale of the angular-acceleration feed-forward `(ω₁ − ω₀)/dt` handed to the inner loop.
+    pub accel_feedforward: f32,
     /// Upper thrust bound, as a fraction of the vehicle's full collective thrust (the lower bound
     /// is the rotors' idle thrust).
     pub thrust_fraction: f32,
@@ -60,9 +67,63 @@ impl Default for MpcTuning {
             solve_delay_us: M7_SOLVE_US,
             thrust_lag_compensation: 1.0,
             command_phase: -0.5,
+            accel_feedforward: 1.0,
             thrust_fraction: 1.0,
             rate_fraction: 1.0,
             penalty_margin: 0.05,
         }
+    }
+}
+
+impl MpcTuning {
+    /// The solver settings this tuning implies for `vehicle`; `Err` names the first refused field.
+    pub fn solver_settings(&self, vehicle: &VehicleParams) -> Result<SolverSettings, &'static str> {
+        let tuning = self;
+        if let Some(field) = tuning.weights.invalid_field() {
+            return Err(field);
+        }
+        if tuning.failure_limit == 0 {
+            return Err("failure_limit");
+        }
+        if !(tuning.thrust_lag_compensation.is_finite()
+            && (0.0..=2.0).contains(&tuning.thrust_lag_compensation))
+        {
+            return Err("thrust_lag_compensation");
+        }
+        if !(tuning.command_phase.is_finite() && (-1.0..=1.0).contains(&tuning.command_phase)) {
+            return Err("command_phase");
+        }
+        if !(tuning.accel_feedforward.is_finite() && (0.0..=3.0).contains(&tuning.accel_feedforward)) {
+            return Err("accel_feedforward");
+        }
+        let fraction_ok = |f: f32, lo: f32| f.is_finite() && (lo..=1.0).contains(&f);
+        if !fraction_ok(tuning.thrust_fraction, 0.2) {
+            return Err("thrust_fraction");
+        }
+        if !fraction_ok(tuning.rate_fraction, 0.1) {
+            return Err("rate_fraction");
+        }
+        let n = vehicle.rotor_count as f32;
+        let rate = vehicle.max_body_rate_radps * tuning.rate_fraction;
+        let settings = SolverSettings {
+            horizon: tuning.horizon,
+            dt_s: MPC_DT_S,
+            max_iterations: tuning.iterations,
+            regularization: tuning.regularization,
+            bound_penalty: tuning.bound_penalty,
+            bounds: InputBounds {
+                lower: InputVec::new(n * vehicle.motor.min_thrust_n(), -rate.x, -rate.y, -rate.z),
+                upper: InputVec::new(
+                    vehicle.max_collective_thrust_n() * tuning.thrust_fraction,
+                    rate.x,
+                    rate.y,
+                    rate.z,
+                ),
+            },
+            penalty_margin: tuning.penalty_margin,
+            ..SolverSettings::default()
+        };
+        settings.validate(MAX_HORIZON).map_err(|e| e.field)?;
+        Ok(settings)
     }
 }
