@@ -177,6 +177,7 @@ impl Dynamics for LinearDynamics {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::mpc::finite_difference::jacobian;
     use crate::vehicle::VehicleParams;
     use approx::assert_relative_eq;
 
@@ -198,19 +199,10 @@ mod tests {
             };
             let (next, a, b) = f.linearize(&x, &u);
             assert_relative_eq!(next, f.step(&x, &u), epsilon = 1e-6);
-            let h = 1e-3;
+            let fd = jacobian(|x, u| f.step(x, u), &x, &u, 1e-3);
             for i in 0..NX + NU {
-                let (mut xp, mut xm, mut up, mut um) = (x, x, u, u);
-                if i < NX {
-                    xp[i] += h;
-                    xm[i] -= h;
-                } else {
-                    up[i - NX] += h;
-                    um[i - NX] -= h;
-                }
-                let fd = (f.step(&xp, &up) - f.step(&xm, &um)) / (2.0 * h);
                 let col = if i < NX { a.column(i).into_owned() } else { b.column(i - NX).into_owned() };
-                assert_relative_eq!(fd, col, epsilon = 2e-3, max_relative = 5e-3);
+                assert_relative_eq!(fd.column(i).into_owned(), col, epsilon = 2e-3, max_relative = 5e-3);
             }
         }
     }

@@ -16,6 +16,8 @@ pub mod bound_penalty;
 pub mod cache;
 pub mod cost;
 pub mod dynamics;
+#[cfg(test)]
+mod finite_difference;
 pub mod forward;
 pub mod layout;
 pub mod linearization;

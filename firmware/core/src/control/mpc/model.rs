@@ -197,7 +197,7 @@ fn assemble(q: &Vector4<f32>, v: &Vector3<f32>, rate: &Vector3<f32>, b: &Vector3
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::mpc::layout::NU;
+    use crate::control::mpc::finite_difference::jacobian;
     use approx::assert_relative_eq;
 
     pub(crate) fn sample_point() -> (StateVec, InputVec) {
@@ -220,20 +220,8 @@ mod tests {
             let mut full = SMatrix::<f32, NX, { NX + 4 }>::zeros();
             full.fixed_columns_mut::<NX>(0).copy_from(&a);
             j.add_input_jacobian(&mut full, NX);
-            for i in 0..NX + NU {
-                let h = 1e-3;
-                let (mut xp, mut xm, mut up, mut um) = (x, x, u, u);
-                if i < NX {
-                    xp[i] += h;
-                    xm[i] -= h;
-                } else {
-                    up[i - NX] += h;
-                    um[i - NX] -= h;
-                }
-                let fd = (model.derivative(&xp, &up) - model.derivative(&xm, &um)) / (2.0 * h);
-                let col = full.column(i).into_owned();
-                assert_relative_eq!(fd, col, epsilon = 2e-3, max_relative = 2e-3);
-            }
+            let fd = jacobian(|x, u| model.derivative(x, u), &x, &u, 1e-3);
+            assert_relative_eq!(fd, full, epsilon = 2e-3, max_relative = 2e-3);
         }
     }
 
