@@ -1,6 +1,7 @@
 """The terminal ground station end to end, in tmux: `cyb sim` starts its own SITL, the keys arm the
-vehicle, take off, retune a parameter in the air and land, `q` quits, and afterwards the terminal
-is restored and no SITL is left running."""
+vehicle, take off, retune an INDI gain in the air, switch the outer loop to MPCTC and retune one of
+its weights while it flies, and land; `q` quits, and afterwards the terminal is restored and no SITL
+is left running."""
 
 import os
 import shutil
@@ -83,6 +84,21 @@ def test_cyb_sim_arm_takeoff_retune_land_and_quit_clean():
         wait_screen("INDI_RATE_K_X = 90.0", 5, "the confirmed parameter value")
         time.sleep(2.0)  # flown on the new gain for a while
         s = screen()
+        tracking = [l for l in s.splitlines() if "tracking" in l and " m now" in l]
+        assert tracking, s
+        now = float(tracking[0].split("tracking", 1)[1].split("m now")[0].strip())
+        assert 0.0 <= now < 0.2, tracking[0]
+
+        # In the air: switch the outer loop to MPCTC and retune one of its weights while it flies.
+        keys(":")
+        tmux("send-keys", "-t", SESSION, "ctrl outer mpctc", "Enter")
+        wait_screen("outer mpctc", 5, "the outer loop switched to MPCTC")
+        keys(":")
+        tmux("send-keys", "-t", SESSION, "set MPC_W_CONTOUR 2500", "Enter")
+        wait_screen("MPC_W_CONTOUR = 2500.0", 5, "the confirmed MPCTC weight")
+        time.sleep(2.0)  # flown by MPCTC on the new weight
+        s = screen()
+        assert "outer mpctc" in s and "no fallback" in s, f"MPCTC is not the one flying:\n{s}"
         tracking = [l for l in s.splitlines() if "tracking" in l and " m now" in l]
         assert tracking, s
         now = float(tracking[0].split("tracking", 1)[1].split("m now")[0].strip())
