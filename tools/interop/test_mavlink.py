@@ -117,10 +117,10 @@ def test_an_out_of_range_set_is_refused_echoing_the_value_and_naming_the_range(v
     echo = wait(vehicle, "PARAM_VALUE", cond=lambda p: p.param_id == "INDI_RATE_K_X")
     assert echo.param_value == 70.0
     # In range, but a controller this build lacks: refused the same way, and named.
-    vehicle.mav.param_set_send(1, 1, b"CTL_OUTER", 1.0, M.MAV_PARAM_TYPE_INT32)
+    vehicle.mav.param_set_send(1, 1, b"CTL_OUTER", 3.0, M.MAV_PARAM_TYPE_INT32)
     texts, values = collect(vehicle, 1.0, also=["PARAM_VALUE"])
     assert [p.param_value for p in values if p.param_id == "CTL_OUTER"] == [0.0]
-    assert "CTL_OUTER = 1: 'mpctc' is not compiled into this firmware" in texts, texts
+    assert "CTL_OUTER = 3: 'nn' is not compiled into this firmware" in texts, texts
 
 
 def test_arming_is_acknowledged_and_shows_in_the_heartbeat(vehicle):
@@ -342,7 +342,19 @@ def test_a_controller_switch_in_flight_is_bumpless_and_a_missing_one_is_refused(
           + ", ".join(f"({i}, {s * 100:.1f} cm, {d * 100:.1f} cm)" for i, s, d in results))
     for _, spread, drift in results:
         assert spread < 0.05 and drift < 0.05
-    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 1, -1).result == M.MAV_RESULT_DENIED
+    # The outer loop to MPCTC in the air: it solves (iterations, a finite KKT residual and cost in
+    # the status) and holds the hover; then back to geometric.
+    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 1, -1).result == M.MAV_RESULT_ACCEPTED
+    status = wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 1 and s.iterations >= 1)
+    assert status is not None and math.isfinite(status.kkt) and math.isfinite(status.cost), status
+    assert status.fallback == 0 and status.solve_time_us > 0, status
+    spread, after = position_spread(vehicle, 2.0)
+    print(f"MPCTC hover: spread {spread * 100:.1f} cm, drift {math.dist(after, centre) * 100:.1f} cm")
+    assert spread < 0.05 and math.dist(after, centre) < 0.05
+    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 0, -1).result == M.MAV_RESULT_ACCEPTED
+    assert wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 0) is not None
+    # The learned policy is not compiled into this build: refused, and said why.
+    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 3, -1).result == M.MAV_RESULT_DENIED
     assert any("compiled in" in t for t in collect_texts(vehicle, 1.0))
     vehicle.mav.param_request_read_send(1, 1, b"CTL_INNER", -1)
     assert wait(vehicle, "PARAM_VALUE", cond=lambda p: p.param_id == "CTL_INNER").param_value == 1.0
