@@ -5,11 +5,13 @@
 //!   (commands, parameters, trajectory upload, telemetry subscriptions).
 //! - [`cli`]: the `cyb` command line on top of the client.
 //!
-//! The TUI (a later issue) shares the client.
+//! - [`tui`]: the terminal ground station, a pure state and view around the client.
+//! - [`recorder`]: flight logs of a live link; [`replay`]: a log fed back into the TUI.
 
 pub mod cli;
 pub mod client;
 pub mod link;
 pub mod param_text;
 pub mod recorder;
+pub mod replay;
 pub mod tui;

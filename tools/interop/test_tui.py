@@ -1,9 +1,12 @@
 """The terminal ground station end to end, in tmux: `cyb sim` starts its own SITL; the keys arm the
 vehicle, take off, switch the outer loop to MPCTC, load, check and upload a Split-S on the plan
 page, fly it, and on the tune page change an MPCTC weight while it flies; then land, and `q` quits.
-Afterwards the terminal is restored and no SITL is left running."""
+Afterwards the terminal is restored and no SITL is left running. The flight's recording then plays
+in `cyb replay`: the clock runs at the speed asked, pauses, seeks both ways, and the end of the log
+shows the weight changed in flight."""
 
 import os
+import re
 import shutil
 import subprocess
 import time
@@ -74,6 +77,63 @@ def tracking_now(s):
     lines = [l for l in s.splitlines() if "tracking" in l and " m now" in l]
     assert lines, s
     return float(lines[0].split("tracking", 1)[1].split("m now")[0].strip())
+
+
+def replay_position(s):
+    """The status bar's replay position, log length [s] and speed."""
+    m = re.search(r"replay (\d+\.\d) / (\d+\.\d) s ×(\S+)", s.split("\n")[0])
+    assert m, f"no replay position in the status bar:\n{s}"
+    return float(m[1]), float(m[2]), m[3]
+
+
+def replay_the_recording(log):
+    """`cyb replay LOG` in the TUI (module docs)."""
+    tmux("kill-session", "-t", SESSION, check=False)
+    tmux("new-session", "-d", "-s", SESSION, "-x", "200", "-y", "55", "-c", str(ROOT),
+         f"{CYB} replay {log} --speed 4; echo CYB-EXITED rc=$?; sleep 60")
+    s = wait_screen("▶ replay", 10, "the replay playing")
+    assert "Space pause" in s.splitlines()[-1], f"the footer recalls the replay's keys:\n{s}"
+    p0, length, speed = replay_position(s)
+    assert speed == "4" and length > 30, (p0, length, speed)
+    time.sleep(1.0)
+    p1, _, _ = replay_position(screen())
+    assert 2.0 <= p1 - p0 <= 7.0, f"1 s at 4x moved the replay from {p0} to {p1} s"
+
+    keys("Space")
+    wait_screen("⏸ replay", 5, "Space pauses")
+    paused, _, _ = replay_position(screen())
+    time.sleep(1.0)
+    assert replay_position(screen())[0] == paused, "the clock stands while paused"
+    keys("Right", "Right", "Right")
+    assert abs(replay_position(screen())[0] - (paused + 15)) < 0.11, "Right seeks 5 s ahead"
+    keys("Left", "Left")
+    assert abs(replay_position(screen())[0] - (paused + 5)) < 0.11, "Left seeks 5 s back"
+
+    # To the end, fast: the weight changed in flight is in the table the log holds.
+    keys("]", "]", "]", "]")
+    assert replay_position(screen())[2] == "64", "] doubles the speed, up to 64"
+    for _ in range(12):
+        keys("S-Right")
+    s = wait_screen("■ replay", 10, "the end of the log")
+    assert "end of the log" in s.splitlines()[-1], s
+    assert "mode disarmed" in s.splitlines()[0], f"the log ends landed and disarmed:\n{s}"
+    open_and_filter("p", "6 Tuning", "w_contour")
+    s = wait_screen("was 3000.0", 5, "the weight's row, filtered")
+    assert "as the log has them" in s, f"the table says its values are the log's:\n{s}"
+    row = [l for l in s.splitlines() if "MPC_W_CONTOUR" in l and "was 3000.0" in l]
+    assert row and "2500.0" in row[0], f"the weight changed in flight, as logged:\n{s}"
+
+    # No vehicle: the vehicle keys say so and open no confirmation.
+    keys("Escape", "a")
+    s = wait_screen("this is a replay of a log", 5, "a says there is no vehicle")
+    assert "Arm the motors?" not in s, s
+    keys("0")
+    start, _, _ = replay_position(screen())
+    s = screen()
+    assert start < 0.5 and "⏸ replay" in s and "disarmed" in s.splitlines()[0], f"0 goes back to the start:\n{s}"
+    keys("q")
+    wait_screen("CYB-EXITED rc=0", 10, "the replay quits")
+    assert "replay" not in screen().split("CYB-EXITED")[0], "the terminal was not restored"
 
 
 def test_cyb_sim_fly_a_split_s_retune_mpctc_in_flight_land_and_quit_clean(tmp_path):
@@ -162,6 +222,8 @@ def test_cyb_sim_fly_a_split_s_retune_mpctc_in_flight_land_and_quit_clean(tmp_pa
             assert len(attachments) == 1 and attachments[0].startswith("trajectory-"), attachments
             meta = {m.name: m.metadata for m in reader.iter_metadata()}
             assert "cyb.parameters" in meta and int(meta["cyb.vehicle"]["system_id"]) == 1, meta
+
+        replay_the_recording(log)
     finally:
         tmux("kill-server", check=False)
 

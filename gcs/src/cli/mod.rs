@@ -11,6 +11,7 @@ mod output;
 mod params_cmd;
 mod record_cmd;
 mod replay_cmd;
+mod replay_tui;
 mod session;
 mod sim_child;
 mod status;
@@ -18,6 +19,7 @@ mod traj_cmd;
 pub mod trajectory_load;
 mod tui_cmd;
 mod tui_recording;
+mod tui_terminal;
 mod watch;
 
 use crate::link::LinkSpec;
@@ -120,7 +122,8 @@ pub enum Command {
     Watch(watch::WatchArgs),
     /// Record a flight log (MCAP: the raw MAVLink stream and decoded Foxglove channels).
     Record(record_cmd::RecordArgs),
-    /// Send a flight log's MAVLink frames again, with their original timing, to any ground station.
+    /// Play a flight log in the TUI (pause, seek, speed), or with --to send its MAVLink frames
+    /// again, with their original timing, to any ground station.
     Replay(replay_cmd::ReplayArgs),
     /// Flight logs: what one holds, its summary, recovering one cut short.
     #[command(subcommand)]

@@ -1,10 +1,13 @@
-//! `cyb replay FILE --to LINK [--speed X] [--start S]`: a flight log's MAVLink frames sent again,
-//! byte for byte, with their original spacing (scaled by `--speed`), so any ground station
-//! (QGroundControl, MAVProxy, `cyb tui`) can watch the flight as it happened.
+//! `cyb replay FILE [--speed X] [--start S] [--to LINK]`.
+//!
+//! Without `--to`, the log plays in the TUI ([`super::replay_tui`]), with pause, seek and speed.
+//! With `--to`, its MAVLink frames are sent again, byte for byte, with their original spacing
+//! (scaled by `--speed`), so any ground station (QGroundControl, MAVProxy, `cyb tui`) can watch
+//! the flight as it happened.
 //!
 //! The frames' times come from the log (arrival times); the replay paces them against its own
 //! monotonic clock, so a slow send never makes the replay drift: a late frame is sent at once and
-//! the next is due by the log again. Replay into the TUI itself, with pause and seek, comes later.
+//! the next is due by the log again.
 
 use super::error::{CliError, CliResult};
 use super::output::Output;
@@ -20,10 +23,10 @@ use std::time::Duration;
 pub struct ReplayArgs {
     /// The log.
     pub file: PathBuf,
-    /// Where to send the frames: udpout:HOST:PORT (a ground station listening, QGroundControl's
-    /// 14550 for one), udpin:, tcpin:, tcpout: or serial:.
+    /// Send the frames to a ground station instead of playing them in the TUI: udpout:HOST:PORT
+    /// (one listening, QGroundControl's 14550 for one), udpin:, tcpin:, tcpout: or serial:.
     #[arg(long, value_parser = LinkSpec::parse)]
-    pub to: LinkSpec,
+    pub to: Option<LinkSpec>,
     /// Speed: 1 is real time, 2 twice as fast; from 0.01 to 1000.
     #[arg(long, default_value_t = 1.0, value_parser = speed)]
     pub speed: f64,
@@ -48,6 +51,14 @@ fn start(s: &str) -> Result<f64, String> {
 
 /// `cyb replay` (module docs).
 pub async fn run(out: &Output, a: &ReplayArgs) -> CliResult {
+    match &a.to {
+        Some(to) => send(out, a, to).await,
+        None => super::replay_tui::run(a).await,
+    }
+}
+
+/// `cyb replay --to`: the frames sent to `to`.
+async fn send(out: &Output, a: &ReplayArgs, to: &LinkSpec) -> CliResult {
     let log = read_file(&a.file).map_err(|e| CliError::input(e.to_string()))?;
     let Some(first) = log.frames.first().map(|f| f.log_time_ns) else {
         return Err(CliError::input(format!("{}: no MAVLink frames to replay", a.file.display())));
@@ -61,14 +72,8 @@ pub async fn run(out: &Output, a: &ReplayArgs) -> CliResult {
         let span = log.frames.last().map_or(0, |f| f.log_time_ns - first) as f64 * 1e-9;
         return Err(CliError::input(format!("--start {}: the log is {span:.1} s long", a.start)));
     }
-    let mut link = Transport::open(&a.to).await.map_err(|e| CliError::link(format!("--to {}: {e}", a.to)))?;
-    out.note(format!(
-        "replaying {} frames of {} to {} at {}×",
-        frames.len(),
-        a.file.display(),
-        a.to,
-        a.speed
-    ));
+    let mut link = Transport::open(to).await.map_err(|e| CliError::link(format!("--to {to}: {e}")))?;
+    out.note(format!("replaying {} frames of {} to {} at {}×", frames.len(), a.file.display(), to, a.speed));
     let t0 = tokio::time::Instant::now();
     let base = frames[0].log_time_ns;
     let (mut sent, mut unsent) = (0u64, 0u64);
@@ -84,7 +89,7 @@ pub async fn run(out: &Output, a: &ReplayArgs) -> CliResult {
         match link.send(&f.raw).await {
             Ok(true) => sent += 1,
             Ok(false) => unsent += 1,
-            Err(e) => return Err(CliError::link(format!("--to {}: {e}", a.to))),
+            Err(e) => return Err(CliError::link(format!("--to {to}: {e}"))),
         }
     }
     let elapsed = t0.elapsed().as_secs_f64();

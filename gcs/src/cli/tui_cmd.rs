@@ -18,12 +18,13 @@ use super::output::Output;
 use super::sim_child::SitlChild;
 use super::trajectory_load::load_checked;
 use super::tui_recording::{self, TuiRecording};
+use super::tui_terminal::TuiTerminal;
 use super::{Global, TuiArgs, session};
 use crate::client::commands::CommandReply;
 use crate::client::upload::result_name;
 use crate::client::{Filter, VehicleClient};
 use crate::tui::model::trajectory::{Upload, sample_enu_m};
-use crate::tui::{Action, App, Msg, Reply, render, update};
+use crate::tui::{Action, App, Msg, Reply, TICK, render, update};
 use cyb_core::trajectory::PolySegment;
 use cyb_core::trajectory::feasibility::FeasibilityLimits;
 use cyb_core::vehicle::VehicleParams;
@@ -33,17 +34,11 @@ use cyb_protocol::dialect::MavCmd;
 use cyb_protocol::ned::Ned;
 use cyb_protocol::trajectory_wire::WireSegment;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 use tokio::sync::mpsc;
 
-/// How often the screen is drawn and the clock ticks.
-pub const TICK: Duration = Duration::from_millis(50);
-/// Key presses the reader thread may have queued.
-const KEY_QUEUE: usize = 256;
 /// Answers and reports of actions that may be queued.
-const REPLY_QUEUE: usize = 256;
+pub(super) const REPLY_QUEUE: usize = 256;
 /// Where the plan page looks for trajectory files when no `--missions` is given.
 pub const DEFAULT_MISSIONS_DIR: &str = "missions/data";
 /// File extensions listed as trajectory files.
@@ -101,43 +96,13 @@ pub async fn sim(g: &Global, out: &Output, tui: &TuiArgs, args: &[String]) -> Cl
     r
 }
 
-/// Reads key presses on a thread until `stop` is set or the channel closes.
-fn key_reader(tx: mpsc::Sender<crossterm::event::KeyEvent>, stop: Arc<AtomicBool>) {
-    std::thread::spawn(move || {
-        while !stop.load(Ordering::Relaxed) {
-            match crossterm::event::poll(Duration::from_millis(50)) {
-                Ok(true) => {
-                    if let Ok(crossterm::event::Event::Key(k)) = crossterm::event::read()
-                        && tx.blocking_send(k).is_err()
-                    {
-                        return;
-                    }
-                }
-                Ok(false) => {}
-                Err(_) => return,
-            }
-        }
-    });
-}
-
 async fn run(
     client: VehicleClient,
     mut child: Option<&mut SitlChild>,
     catalogue: Vec<PathBuf>,
     record: Option<PathBuf>,
 ) -> CliResult {
-    use tokio::signal::unix::{SignalKind, signal};
-    let signal_err = |e: std::io::Error| CliError::link(format!("cannot watch for signals: {e}"));
-    let mut term = signal(SignalKind::terminate()).map_err(signal_err)?;
-    let mut hangup = signal(SignalKind::hangup()).map_err(signal_err)?;
-    let mut terminal =
-        ratatui::try_init().map_err(|e| CliError::input(format!("the TUI needs a terminal: {e}")))?;
-    // Pasted text arrives as one paste event, which is ignored, not as key presses that could
-    // confirm a dialog.
-    let _ = crossterm::execute!(std::io::stdout(), crossterm::event::EnableBracketedPaste);
-    let stop = Arc::new(AtomicBool::new(false));
-    let (key_tx, mut keys) = mpsc::channel(KEY_QUEUE);
-    key_reader(key_tx, stop.clone());
+    let mut tt = TuiTerminal::open()?;
     let (reply_tx, mut replies) = mpsc::channel(REPLY_QUEUE);
     let mut recording = TuiRecording::default();
     // Recordings being closed; awaited on the way out, so a stop just before a quit still closes.
@@ -155,14 +120,14 @@ async fn run(
         let mut tasks = tokio::task::JoinSet::new();
         loop {
             let msg = tokio::select! {
-                _ = term.recv() => return Ok(()),
-                _ = hangup.recv() => return Ok(()),
+                _ = tt.term.recv() => return Ok(()),
+                _ = tt.hangup.recv() => return Ok(()),
                 Some(_) = closing.join_next() => continue,
                 Some(done) = tasks.join_next() => match done {
                     Ok(()) => continue,
                     Err(e) => return Err(CliError::link(format!("an action failed: {e}"))),
                 },
-                k = keys.recv() => match k {
+                k = tt.keys.recv() => match k {
                     Some(k) => Msg::Key(k),
                     None => return Err(CliError::link("the terminal closed")),
                 },
@@ -189,7 +154,7 @@ async fn run(
                         spawn_action(&mut tasks, &client, &reply_tx, action);
                     }
                     update(&mut app, Msg::Tick(Instant::now()));
-                    terminal.draw(|f| render(&app, f)).map_err(|e| CliError::link(format!("terminal: {e}")))?;
+                    tt.terminal.draw(|f| render(&app, f)).map_err(|e| CliError::link(format!("terminal: {e}")))?;
                     if let Some(c) = child.as_deref_mut()
                         && let Some(why) = c.exited()
                     {
@@ -235,9 +200,7 @@ async fn run(
         }
     }
     .await;
-    stop.store(true, Ordering::Relaxed);
-    let _ = crossterm::execute!(std::io::stdout(), crossterm::event::DisableBracketedPaste);
-    ratatui::restore();
+    tt.close();
     // A recording ends with the TUI, however it ends: the file gets its summary.
     match recording.stop_within(RECORDING_CLOSE_LIMIT).await {
         Some(Ok(r)) => eprintln!("cyb: {}", r.describe()),
@@ -287,6 +250,9 @@ fn spawn_action(
 /// Carries out one action; reports on the way go to `tx`. The answer is returned for the log,
 /// `None` when a report already said it.
 async fn perform(c: &VehicleClient, action: Action, tx: &mpsc::Sender<Msg>) -> Option<Reply> {
+    if !action.needs_vehicle() {
+        return perform_local(action, tx).await;
+    }
     let command = |cmd: MavCmd, params: [f32; 7]| async move { c.command(cmd, params).await };
     let answer: Result<CommandReply, String> = match &action {
         Action::Arm => command(MavCmd::MAV_CMD_COMPONENT_ARM_DISARM, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
@@ -332,12 +298,33 @@ async fn perform(c: &VehicleClient, action: Action, tx: &mpsc::Sender<Msg>) -> O
             let _ = tx.send(Msg::ParamsDownloaded(r)).await;
             return None;
         }
+        Action::UploadTrajectory { segments, limits, seq } => {
+            return Some(upload(c, action.clone(), segments, limits, *seq, tx).await);
+        }
+        // On the laptop.
+        Action::SaveParams { .. }
+        | Action::LoadTrajectory { .. }
+        | Action::StartRecording
+        | Action::StopRecording
+        | Action::Replay(_)
+        | Action::Quit => return perform_local(action, tx).await,
+    };
+    Some(match answer {
+        Ok(r) => Reply::vehicle(action, r.accepted(), r.describe()),
+        Err(e) => Reply::vehicle(action, false, e),
+    })
+}
+
+/// Carries out an action that needs no vehicle (a file written, a file read), as [`perform`]
+/// does; `None` for the loop's own (recording, replay, quit).
+pub(super) async fn perform_local(action: Action, tx: &mpsc::Sender<Msg>) -> Option<Reply> {
+    match &action {
         Action::SaveParams { path, text, count } => {
             let (p, t) = (path.clone(), text.clone());
             let written = tokio::task::spawn_blocking(move || write_keeping_backup(&p, &t))
                 .await
                 .unwrap_or_else(|e| Err(format!("writing failed: {e}")));
-            return Some(match written {
+            Some(match written {
                 Ok(None) => Reply::local(action.clone(), true, format!("{count} values written")),
                 Ok(Some(bak)) => Reply::local(
                     action.clone(),
@@ -345,7 +332,7 @@ async fn perform(c: &VehicleClient, action: Action, tx: &mpsc::Sender<Msg>) -> O
                     format!("{count} values written; the file it replaced is {}", bak.display()),
                 ),
                 Err(e) => Reply::local(action.clone(), false, e),
-            });
+            })
         }
         Action::LoadTrajectory { path, limits, seq } => {
             let (path, limits, seq) = (path.clone(), *limits, *seq);
@@ -353,18 +340,10 @@ async fn perform(c: &VehicleClient, action: Action, tx: &mpsc::Sender<Msg>) -> O
                 .await
                 .unwrap_or_else(|e| Err(format!("reading the file failed: {e}")));
             let _ = tx.send(Msg::TrajectoryLoaded { seq, result }).await;
-            return None;
+            None
         }
-        Action::UploadTrajectory { segments, limits, seq } => {
-            return Some(upload(c, action.clone(), segments, limits, *seq, tx).await);
-        }
-        // The loop's own: it owns the recording.
-        Action::StartRecording | Action::StopRecording | Action::Quit => return None,
-    };
-    Some(match answer {
-        Ok(r) => Reply::vehicle(action, r.accepted(), r.describe()),
-        Err(e) => Reply::vehicle(action, false, e),
-    })
+        _ => None,
+    }
 }
 
 /// Writes `text` to `path` through a temporary file renamed into place, so a crash leaves the

@@ -12,6 +12,7 @@
 //! (counted in `parse_errors`) count as lost, as their numbers are never seen.
 
 use cyb_protocol::dialect::{HEARTBEAT_DATA, MavAutopilot, MavModeFlag, MavState, MavType};
+use cyb_protocol::{MavHeader, MavMessage};
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use std::time::{Duration, Instant};
 
@@ -199,6 +200,51 @@ impl LinkCounter {
         state.loss_recent_pct = pct(l.max(0) as u64, r.max(0) as u64);
         self.this_second = (0, 0);
         self.bytes_this_second = 0;
+    }
+}
+
+/// `MAV_COMP_ID_AUTOPILOT1`.
+const AUTOPILOT_COMPONENT: u8 = 1;
+
+/// Updates `state` for one decoded message that arrived at `now`: the target is the first
+/// vehicle heard (of `want_system`, when given), its frames are counted and its heartbeat kept;
+/// other vehicles are noted. True when the target or its heartbeat changed. The client task calls
+/// it for every frame, and a replay for every frame of a log.
+pub fn observe(
+    state: &mut LinkState,
+    counter: &mut LinkCounter,
+    want_system: Option<u8>,
+    header: MavHeader,
+    message: &MavMessage,
+    now: Instant,
+) -> bool {
+    if state.target.is_none()
+        && let MavMessage::HEARTBEAT(h) = message
+        && is_vehicle(h)
+        && let Ok(system) = u8::try_from(header.system_id)
+        && want_system.is_none_or(|s| s == system)
+    {
+        state.target = Some(Target { system, component: header.component_id });
+        state.counting_since = Some(now);
+        state.other_systems.remove(&header.system_id);
+    }
+    // Another vehicle: its heartbeat says so, or it speaks as an autopilot (component 1), which
+    // its telemetry does hundreds of times a second, long before its next heartbeat.
+    let other_vehicle = header.component_id == AUTOPILOT_COMPONENT
+        || matches!(message, MavMessage::HEARTBEAT(h) if is_vehicle(h));
+    let Some(target) = state.target.filter(|t| u32::from(t.system) == header.system_id) else {
+        if other_vehicle {
+            state.other_systems.insert(header.system_id);
+        }
+        return false;
+    };
+    counter.frame(state, header.component_id, header.sequence, now);
+    match message {
+        MavMessage::HEARTBEAT(h) if header.component_id == target.component => {
+            state.heartbeat = Some(Heartbeat { at: now, data: h.clone() });
+            true
+        }
+        _ => false,
     }
 }
 

@@ -9,24 +9,21 @@
 //! one-second tick that closes the rate window. The [`LinkState`] is published at most every 20 ms
 //! while frames arrive, at once when the target or its heartbeat changes, and on every tick.
 
-use super::link_stats::{Heartbeat, LinkCounter, LinkState, Target, is_vehicle};
+use super::link_stats::{LinkCounter, LinkState, observe};
 use super::subscription::{Incoming, Subscriber};
 use crate::link::Transport;
+use cyb_protocol::MavMessage;
 use cyb_protocol::MessageData;
 use cyb_protocol::dialect::{
     COMMAND_LONG_DATA, HEARTBEAT_DATA, MavAutopilot, MavCmd, MavModeFlag, MavState, MavType,
 };
 use cyb_protocol::framing::{Encoder, Receiver};
-use cyb_protocol::{MavHeader, MavMessage};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, oneshot, watch};
 
 /// The counts are published at most this often while frames arrive (and on every tick).
 const PUBLISH_INTERVAL: Duration = Duration::from_millis(20);
-
-/// `MAV_COMP_ID_AUTOPILOT1`.
-const AUTOPILOT_COMPONENT: u8 = 1;
 
 /// How often a heartbeat is asked for while no vehicle has been found.
 const ASK_INTERVAL: Duration = Duration::from_millis(200);
@@ -78,7 +75,7 @@ pub(crate) async fn run(
                 let now = Instant::now();
                 rx.feed_frames(&buf[..n], |frame| {
                     let header = frame.header;
-                    changed |= on_message(&config, &mut state, &mut counter, header, &frame.message, now);
+                    changed |= observe(&mut state, &mut counter, config.want_system, header, &frame.message, now);
                     if state.target.is_some_and(|t| u32::from(t.system) == header.system_id) {
                         let raw = Arc::from(frame.raw_bytes());
                         let m = Incoming { header, message: frame.message, at: now, raw };
@@ -146,44 +143,5 @@ async fn send(
             state.unsent += 1;
             false
         }
-    }
-}
-
-/// Updates the state for one decoded message; true when the target or its heartbeat changed.
-fn on_message(
-    config: &TaskConfig,
-    state: &mut LinkState,
-    counter: &mut LinkCounter,
-    header: MavHeader,
-    message: &MavMessage,
-    now: Instant,
-) -> bool {
-    if state.target.is_none()
-        && let MavMessage::HEARTBEAT(h) = message
-        && is_vehicle(h)
-        && let Ok(system) = u8::try_from(header.system_id)
-        && config.want_system.is_none_or(|s| s == system)
-    {
-        state.target = Some(Target { system, component: header.component_id });
-        state.counting_since = Some(now);
-        state.other_systems.remove(&header.system_id);
-    }
-    // Another vehicle: its heartbeat says so, or it speaks as an autopilot (component 1), which
-    // its telemetry does hundreds of times a second, long before its next heartbeat.
-    let other_vehicle = header.component_id == AUTOPILOT_COMPONENT
-        || matches!(message, MavMessage::HEARTBEAT(h) if is_vehicle(h));
-    let Some(target) = state.target.filter(|t| u32::from(t.system) == header.system_id) else {
-        if other_vehicle {
-            state.other_systems.insert(header.system_id);
-        }
-        return false;
-    };
-    counter.frame(state, header.component_id, header.sequence, now);
-    match message {
-        MavMessage::HEARTBEAT(h) if header.component_id == target.component => {
-            state.heartbeat = Some(Heartbeat { at: now, data: h.clone() });
-            true
-        }
-        _ => false,
     }
 }

@@ -74,8 +74,38 @@ pub enum Action {
     StartRecording,
     /// Stop recording telemetry.
     StopRecording,
+    /// Move a replay (`cyb replay FILE`): the loop owns it.
+    Replay(ReplayControl),
     /// Leave the TUI.
     Quit,
+}
+
+/// What a key asks of a replay.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReplayControl {
+    /// Pause, or go on (at the end: from the start).
+    TogglePause,
+    /// Move by this many seconds of log time (back when negative).
+    SeekBy(f64),
+    /// Back to the log's first frame.
+    Restart,
+    /// One step faster (true) or slower along the speeds.
+    Speed(bool),
+}
+
+impl Action {
+    /// Whether the vehicle must carry it out (a replay has none); the rest happen on the laptop.
+    pub fn needs_vehicle(&self) -> bool {
+        !matches!(
+            self,
+            Action::SaveParams { .. }
+                | Action::LoadTrajectory { .. }
+                | Action::StartRecording
+                | Action::StopRecording
+                | Action::Replay(_)
+                | Action::Quit
+        )
+    }
 }
 
 impl Action {
@@ -107,6 +137,10 @@ impl Action {
             Action::UploadTrajectory { segments, .. } => format!("upload {} segments", segments.len()),
             Action::StartRecording => "record".into(),
             Action::StopRecording => "stop recording".into(),
+            Action::Replay(ReplayControl::TogglePause) => "pause / play".into(),
+            Action::Replay(ReplayControl::SeekBy(s)) => format!("seek {s:+} s"),
+            Action::Replay(ReplayControl::Restart) => "replay from the start".into(),
+            Action::Replay(ReplayControl::Speed(up)) => (if *up { "faster" } else { "slower" }).into(),
             Action::Quit => "quit".into(),
         }
     }

@@ -245,6 +245,17 @@ pub fn upload(app: &mut App, state: super::model::trajectory::Upload) {
     update(app, Msg::Upload { seq, state, plan });
 }
 
+/// A replay of a 60 s log at `position_s`, at speed 1.
+pub fn replay_status(position_s: f64, paused: bool) -> super::model::replay::ReplayStatus {
+    super::model::replay::ReplayStatus {
+        file: "a.mcap".into(),
+        position: Duration::from_secs_f64(position_s),
+        duration: Duration::from_secs(60),
+        speed: 1.0,
+        paused,
+    }
+}
+
 /// `app` gets a press of `code`; returns what it asks the outside to do.
 pub fn press(app: &mut App, code: crossterm::event::KeyCode) -> Vec<super::action::Action> {
     use crossterm::event::{KeyEvent, KeyModifiers};

@@ -17,9 +17,13 @@ pub mod update;
 pub mod view;
 
 #[cfg(test)]
-mod fixture;
+pub(crate) mod fixture;
 
 pub use action::Action;
+
+/// How often the loop ticks the clock and draws the screen (a replay ticks at the same rate in
+/// log time).
+pub const TICK: std::time::Duration = std::time::Duration::from_millis(50);
 pub use model::App;
 pub use update::{Msg, Reply, update};
 pub use view::render;

@@ -11,6 +11,7 @@
 use super::action::Action;
 use super::keys;
 use super::model::App;
+use super::model::replay::ReplayStatus;
 use super::model::trajectory::{LoadedTrajectory, Upload};
 use super::model::tuning::Download;
 use crate::client::{Incoming, LinkState};
@@ -94,6 +95,8 @@ pub enum Msg {
     },
     /// Telemetry messages dropped so far because the screen fell behind.
     TelemetryMissed(u64),
+    /// The telemetry is a log's, replayed, and this is where the replay is.
+    Replay(ReplayStatus),
 }
 
 /// Applies `msg` to `app`; returns what the outside must do, in order.
@@ -102,8 +105,11 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Action> {
         Msg::Telemetry(incoming) => app.ingest(&incoming),
         Msg::Link(link) => {
             app.set_link(link);
-            // The table is downloaded once the vehicle is known.
-            if app.link.target.is_some() && app.tuning.download == Download::NotStarted {
+            // The table is downloaded once the vehicle is known (a replay has no vehicle).
+            if app.link.target.is_some()
+                && app.tuning.download == Download::NotStarted
+                && app.replay.is_none()
+            {
                 app.tuning.download = Download::Running;
                 return vec![Action::DownloadParams];
             }
@@ -152,6 +158,12 @@ pub fn update(app: &mut App, msg: Msg) -> Vec<Action> {
             Err(_) => app.tuning.settled(id, asked),
         },
         Msg::TelemetryMissed(n) => app.telemetry_missed = n,
+        Msg::Replay(status) => {
+            if app.replay.is_none() {
+                app.tuning.download = Download::FromLog;
+            }
+            app.replay = Some(status);
+        }
         Msg::Reply(r) => {
             let (severity, text) = match (r.accepted, r.local) {
                 (true, _) => (MavSeverity::MAV_SEVERITY_INFO, format!("{}: {}", r.action.label(), r.detail)),

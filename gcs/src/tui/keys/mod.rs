@@ -13,11 +13,14 @@
 //! Only key presses count (not repeats or releases), and a letter with Ctrl or Alt is not the
 //! letter.
 //!
+//! In a replay, the [`replay`] keys come first after the overlay, and nothing reaches a vehicle.
+//!
 //! Keys go first to the open overlay, then to the focused panel ([`tuning`], [`trajectory`]:
 //! the keys they do not use fall through), then to the screen. [`line`] edits the footer's
 //! prompts.
 
 mod line;
+mod replay;
 mod trajectory;
 mod tuning;
 
@@ -35,7 +38,7 @@ pub struct KeyHelp {
     pub what: &'static str,
 }
 
-const fn k(keys: &'static str, what: &'static str) -> KeyHelp {
+pub(super) const fn k(keys: &'static str, what: &'static str) -> KeyHelp {
     KeyHelp { keys, what }
 }
 
@@ -113,11 +116,27 @@ pub(super) fn is_ctrl(key: &KeyEvent, c: char) -> bool {
         && matches!(key.code, KeyCode::Char(k) if k.eq_ignore_ascii_case(&c))
 }
 
+pub use replay::REPLAY_KEYS;
+
 /// Handles one key (module docs).
 pub fn on_key(app: &mut App, key: KeyEvent) -> Vec<Action> {
     if key.kind != KeyEventKind::Press {
         return Vec::new();
     }
+    if app.replay.is_none() {
+        return dispatch(app, key);
+    }
+    if app.ui.overlay.is_none()
+        && let Some(actions) = replay::on_key(app, &key)
+    {
+        return actions;
+    }
+    let actions = dispatch(app, key);
+    replay::keep_local(app, actions)
+}
+
+/// The overlay's, the focused panel's or the screen's answer to a key press.
+fn dispatch(app: &mut App, key: KeyEvent) -> Vec<Action> {
     // Over everything, a prompt too: the first Ctrl-K closes it and opens the kill dialog.
     if is_ctrl(&key, 'k') {
         return kill_key(app);

@@ -22,6 +22,15 @@ pub enum Tone {
 /// The next step for `app` (module docs).
 pub fn next_step(app: &App) -> (Tone, String) {
     let say = |tone, s: &str| (tone, s.to_string());
+    if let Some(r) = &app.replay {
+        return if r.at_end() {
+            say(Tone::Do, "end of the log: Space plays it again, Left goes back 5 s, q quits")
+        } else if r.paused {
+            say(Tone::Do, "paused: Space plays, Left/Right seek 5 s (Shift: 30 s), [ ] speed, q quits")
+        } else {
+            say(Tone::Wait, "replaying the log: Space pauses, Left/Right seek, [ ] speed, 0 restarts, ? keys")
+        };
+    }
     if app.link.closed.is_some() || app.heartbeat().is_none() {
         return say(Tone::Wait, "waiting for the vehicle's heartbeat");
     }

@@ -12,12 +12,13 @@
 //! - [`log`]: the STATUSTEXT log.
 //! - [`tuning`]: the parameter table as the vehicle reported it; [`trajectory`]: trajectory
 //!   files, the loaded one and its upload.
-//! - [`ui`]: page, focus and overlays.
+//! - [`ui`]: page, focus and overlays; [`replay`]: where a replay of a log is.
 
 pub mod guide;
 pub mod history;
 pub mod log;
 pub mod names;
+pub mod replay;
 pub mod ring;
 pub mod samples;
 pub mod stats;
@@ -33,6 +34,7 @@ use cyb_core::supervisor::FlightMode;
 use cyb_protocol::dialect::HEARTBEAT_DATA;
 use history::History;
 use log::MessageLog;
+use replay::ReplayStatus;
 use samples::MAX_ROTORS;
 use stats::{RunningRms, SOLVE_WINDOW, SolveTimeStats};
 use std::time::Instant;
@@ -84,6 +86,9 @@ pub struct App {
     pub telemetry_missed: u64,
     /// Focus and overlays.
     pub ui: Ui,
+    /// Set when the telemetry is a log's, replayed (`cyb replay FILE`): there is no vehicle to
+    /// command.
+    pub replay: Option<ReplayStatus>,
 }
 
 impl App {
@@ -103,6 +108,7 @@ impl App {
             trajectory: TrajectoryPanel::default(),
             telemetry_missed: 0,
             ui: Ui::default(),
+            replay: None,
         }
     }
 

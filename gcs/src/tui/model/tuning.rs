@@ -24,6 +24,8 @@ pub enum Download {
     Done,
     /// It failed, and why.
     Failed(String),
+    /// A replay: the values are those the log holds.
+    FromLog,
 }
 
 /// One parameter as the panel shows it.

@@ -28,6 +28,19 @@ const HINTS: [(&str, &str); 11] = [
     ("q", "quit"),
 ];
 
+/// The keys the footer recalls in a replay, where the vehicle keys do nothing.
+const REPLAY_HINTS: [(&str, &str); 9] = [
+    ("?", "help"),
+    ("Space", "pause"),
+    ("←→", "seek"),
+    ("[]", "speed"),
+    ("0", "start"),
+    ("m", "plan"),
+    ("p", "tune"),
+    ("Tab", "focus"),
+    ("q", "quit"),
+];
+
 /// What a prompt of `kind` is labelled with, and what its keys do.
 fn label(app: &App, p: &Prompt) -> (String, &'static str) {
     match p.kind {
@@ -82,7 +95,8 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
                 spans.push(Span::styled(" zoomed: z or Esc │", palette::warn()));
             }
             spans.extend([Span::styled(format!(" ▶ {step} "), style), Span::styled("│ ", palette::dim())]);
-            for (k, what) in HINTS {
+            let hints: &[(&str, &str)] = if app.replay.is_some() { &REPLAY_HINTS } else { &HINTS };
+            for &(k, what) in hints {
                 spans.extend([Span::styled(k, key), Span::styled(format!(" {what}  "), palette::dim())]);
             }
             Line::from(spans)
@@ -120,6 +134,20 @@ mod tests {
         assert_eq!(
             fixture::lines(&buf)[0].trim_end(),
             "MPC_W_CONTOUR [0.0 … 10000.0 1/m², step 200.0] = 2500▏  Up/Down step · Enter applies · Esc cancels"
+        );
+    }
+
+    #[test]
+    fn a_replay_recalls_its_own_keys() {
+        let mut app = hovering();
+        crate::tui::update::update(
+            &mut app,
+            crate::tui::update::Msg::Replay(fixture::replay_status(3.0, true)),
+        );
+        let buf = draw(200, 1, |area, buf| render(&app, area, buf));
+        assert_eq!(
+            fixture::lines(&buf)[0].trim_end(),
+            " ▶ paused: Space plays, Left/Right seek 5 s (Shift: 30 s), [ ] speed, q quits │ ? help  Space pause  ←→ seek  [] speed  0 start  m plan  p tune  Tab focus  q quit"
         );
     }
 }

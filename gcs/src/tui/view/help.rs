@@ -3,7 +3,7 @@
 
 use super::chrome::centred;
 use super::palette;
-use crate::tui::keys::{KEY_MAP, KeyHelp, TRAJECTORY_KEYS, TUNING_KEYS};
+use crate::tui::keys::{KEY_MAP, KeyHelp, REPLAY_KEYS, TRAJECTORY_KEYS, TUNING_KEYS};
 use crate::tui::prompt::PROMPT_COMMANDS;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -28,6 +28,8 @@ pub fn render(scroll: usize, area: Rect, buf: &mut Buffer) {
     lines.extend(keys(TUNING_KEYS));
     lines.push(Line::styled("7 Trajectory focused (m)", palette::dim()));
     lines.extend(keys(TRAJECTORY_KEYS));
+    lines.push(Line::styled("replay of a log (cyb replay FILE)", palette::dim()));
+    lines.extend(keys(REPLAY_KEYS));
     lines.push(Line::styled("prompt commands", palette::dim()));
     lines.extend(PROMPT_COMMANDS.iter().map(|(syntax, what)| {
         Line::from(vec![Span::styled(format!("{syntax:<KEYS_WIDTH$}"), key_style), Span::raw(*what)])
@@ -56,7 +58,7 @@ mod tests {
     #[test]
     fn the_help_lists_every_key_and_every_prompt_command() {
         let buf = draw(100, 50, |area, buf| render(0, area, buf));
-        for k in KEY_MAP.iter().chain(TUNING_KEYS).chain(TRAJECTORY_KEYS) {
+        for k in KEY_MAP.iter().chain(TUNING_KEYS).chain(TRAJECTORY_KEYS).chain(REPLAY_KEYS) {
             fixture::assert_shows(&buf, &format!("{:<KEYS_WIDTH$}{}", k.keys, k.what));
         }
         for (syntax, what) in PROMPT_COMMANDS {

@@ -1,4 +1,4 @@
-//! The status bar, one line: the link (vehicle, heartbeat age, message rate, loss since
+//! The status bar, one line: in a replay, where it is in the log; the link (vehicle, heartbeat age, message rate, loss since
 //! connect), the vehicle (armed, mode, phase), the controllers flying, the battery, telemetry the
 //! screen dropped because it fell behind, and the recording flag.
 
@@ -30,6 +30,9 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
 pub fn line(app: &App) -> Line<'static> {
     let sep = || Span::styled(" │ ", palette::dim());
     let mut spans = vec![Span::raw(" ")];
+    if let Some(r) = &app.replay {
+        spans.extend([Span::styled(r.describe(), palette::warn()), sep()]);
+    }
     let l = &app.link;
     if let Some(why) = &l.closed {
         spans.push(Span::styled(format!("link closed: {why}"), palette::bad()));
@@ -110,6 +113,14 @@ mod tests {
     use cyb_core::supervisor::FlightMode;
     use cyb_protocol::dialect::CybFallbackReason;
     use ratatui::style::Color;
+
+    #[test]
+    fn a_replay_says_where_it_is_first() {
+        let mut app = hovering();
+        update(&mut app, Msg::Replay(fixture::replay_status(12.34, false)));
+        let buf = draw(60, 1, |area, buf| render(&app, area, buf));
+        assert_eq!(fixture::lines(&buf)[0], " ▶ replay 12.3 / 60.0 s ×1 │ sys 1 │ hb 0.4 s │ 83 msg/s │ l");
+    }
 
     #[test]
     fn the_bar_shows_link_vehicle_and_controllers() {

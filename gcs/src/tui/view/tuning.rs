@@ -91,6 +91,7 @@ fn header(app: &App) -> Line<'static> {
         Download::Running if t.vehicle_count.is_none() => vec![Span::styled("downloading…", palette::warn())],
         Download::Running => vec![Span::styled(format!("downloading {heard}/{of}…"), palette::warn())],
         Download::Done => vec![Span::raw(format!("{heard}/{of} from the vehicle"))],
+        Download::FromLog => vec![Span::raw(format!("{heard}/{of} as the log has them"))],
         Download::Failed(e) => {
             vec![Span::styled(format!("download failed: {e} (g retries)"), palette::bad())]
         }
