@@ -26,14 +26,19 @@ fn type_of(v: &Value) -> Value {
 
 /// The schema of the message `name` whose fields serialise as `fields` (an object).
 pub fn schema(name: &str, fields: &Value) -> Value {
+    let description =
+        format!("The fields of the MAVLink message {name} (common set or the cybflight dialect).");
+    described(name, &description, fields)
+}
+
+/// The schema titled `name`, saying `description`, of a message whose fields serialise as
+/// `fields` (an object).
+pub fn described(name: &str, description: &str, fields: &Value) -> Value {
     let mut s = type_of(fields);
     if let Value::Object(o) = &mut s {
         o.insert("$schema".into(), json!("https://json-schema.org/draft/2020-12/schema"));
         o.insert("title".into(), json!(name));
-        o.insert(
-            "description".into(),
-            json!(format!("The fields of the MAVLink message {name} (common set or the cybflight dialect).")),
-        );
+        o.insert("description".into(), json!(description));
     }
     s
 }

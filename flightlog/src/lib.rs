@@ -14,8 +14,11 @@
 //! | `/log` | protobuf | `foxglove.Log` | STATUSTEXT |
 //! | `/controller`, `/estimator`, `/motors/commands`, `/motors/rpm`, `/trajectory/progress`, `/params`, `/heartbeat` | json | `jsonschema`, one per message ([`json_schema`]) | CYB_CONTROLLER_STATUS, CYB_ESTIMATOR_STATUS, ACTUATOR_OUTPUT_STATUS, ESC_STATUS, CYB_TRAJECTORY_PROGRESS, PARAM_VALUE, HEARTBEAT |
 //!
+//! | `/truth/pose`, `/truth/tf`, `/truth/state` | protobuf, json | `foxglove.PoseInFrame`, `foxglove.FrameTransform` (`world` → `base_link_truth`), `cyb.TruthState` | a simulator's truth ([`truth`], SITL logs only) |
+//!
 //! Frames: `world` is ENU, `base_link` is FLU (Foxglove's and ROS's conventions); MAVLink's NED
-//! and FRD are converted ([`decode`]). Times are nanoseconds since the Unix epoch, at arrival.
+//! and FRD are converted ([`decode`]). Times are nanoseconds since the Unix epoch, at arrival (a SITL log's
+//! are simulated time since boot).
 //!
 //! The file's metadata holds the recorder and the vehicle (`cyb.vehicle`) and the parameter
 //! snapshot (`cyb.parameters`); uploaded trajectories go in as attachments. Chunks are zstd
@@ -32,6 +35,7 @@ pub mod read;
 pub mod recover;
 pub mod summary;
 pub mod topics;
+pub mod truth;
 pub mod writer;
 
 pub use clock::LogClock;
@@ -39,4 +43,5 @@ pub use error::LogError;
 pub use read::{LogContents, LoggedFrame, read, read_file};
 pub use recover::{Recovered, recover};
 pub use summary::{FlightSummary, Stats};
+pub use truth::TruthState;
 pub use writer::{FLUSH_INTERVAL, FlightLogWriter};

@@ -18,10 +18,20 @@ pub const LOG: &str = "/log";
 pub const WORLD_FRAME: &str = "world";
 /// The body frame's id (FLU).
 pub const BODY_FRAME: &str = "base_link";
+/// The simulator's true pose (SITL logs).
+pub const TRUTH_POSE: &str = "/truth/pose";
+/// The transform `world` → [`TRUTH_BODY_FRAME`] (SITL logs).
+pub const TRUTH_TF: &str = "/truth/tf";
+/// The simulator's true state as JSON (SITL logs).
+pub const TRUTH_STATE: &str = "/truth/state";
+/// The true body frame's id (FLU), beside the estimate's [`BODY_FRAME`].
+pub const TRUTH_BODY_FRAME: &str = "base_link_truth";
 /// Metadata: who recorded the log and which vehicle it is.
 pub const VEHICLE_METADATA: &str = "cyb.vehicle";
 /// Metadata: the parameter snapshot at the start (name → value).
 pub const PARAMETERS_METADATA: &str = "cyb.parameters";
+/// Metadata: how a SITL flight was set up and timed (seed, mission, plan times).
+pub const SITL_METADATA: &str = "cyb.sitl";
 
 /// The JSON channel of a message, by MAVLink message name; `None` for messages that have no
 /// decoded channel of their own.

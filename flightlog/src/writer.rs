@@ -10,6 +10,7 @@ use crate::decode::{self, Decoded, Decoder};
 use crate::error::LogError;
 use crate::json_schema;
 use crate::topics;
+use crate::truth::{TRUTH_STATE_DESCRIPTION, TRUTH_STATE_SCHEMA, TruthState};
 use cyb_protocol::MavMessage;
 use foxglove::Encode;
 use mcap::records::{MessageHeader, Metadata};
@@ -112,17 +113,23 @@ impl FlightLogWriter {
         Ok(id)
     }
 
-    /// The JSON channel of `topic` for the message `name`, made on first use.
+    /// The JSON channel of `topic` for the message `name`, made on first use; its schema says
+    /// `description` (the MAVLink message's when `None`).
     fn json_channel(
         &mut self,
         topic: &'static str,
         name: &str,
+        description: Option<&str>,
         fields: &serde_json::Value,
     ) -> Result<u16, LogError> {
         if let Some(&id) = self.channels.get(topic) {
             return Ok(id);
         }
-        let schema = json_schema::schema(name, fields).to_string();
+        let schema = match description {
+            Some(d) => json_schema::described(name, d, fields),
+            None => json_schema::schema(name, fields),
+        }
+        .to_string();
         let r = self.w.add_schema(name, "jsonschema", schema.as_bytes());
         let schema_id = self.mcap(r)?;
         let r = self.w.add_channel(schema_id, topic, "json", &BTreeMap::new());
@@ -162,7 +169,12 @@ impl FlightLogWriter {
     /// Logs one received frame: `raw` as it came, and `message` (its decoding) on the decoded
     /// channels. Closes the chunk when it is due (module docs).
     pub fn frame(&mut self, at: Instant, raw: &[u8], message: &MavMessage) -> Result<(), LogError> {
-        let t = self.clock.log_time_ns(at);
+        self.frame_at(self.clock.log_time_ns(at), raw, message)
+    }
+
+    /// [`FlightLogWriter::frame`] at the log time `t` [ns] the caller keeps (the SITL's simulated
+    /// time), not the clock's. Times must not go back.
+    pub fn frame_at(&mut self, t: u64, raw: &[u8], message: &MavMessage) -> Result<(), LogError> {
         self.write(self.raw_channel, t, raw)?;
         self.frames += 1;
         for d in self.decoder.decode(t, message) {
@@ -171,7 +183,7 @@ impl FlightLogWriter {
                 Decoded::Transform(tf) => self.write_encoded(topics::TF, t, &tf)?,
                 Decoded::Log(l) => self.write_encoded(topics::LOG, t, &l)?,
                 Decoded::Json { topic, name, value } => {
-                    let id = self.json_channel(topic, name, &value)?;
+                    let id = self.json_channel(topic, name, None, &value)?;
                     self.write(id, t, value.to_string().as_bytes())?;
                 }
             }
@@ -181,8 +193,33 @@ impl FlightLogWriter {
 
     /// Logs the planned path of an accepted upload (local NED [m]).
     pub fn plan(&mut self, at: Instant, points_ned_m: &[[f32; 3]]) -> Result<(), LogError> {
-        let t = self.clock.log_time_ns(at);
+        self.plan_at(self.clock.log_time_ns(at), points_ned_m)
+    }
+
+    /// [`FlightLogWriter::plan`] at the log time `t` [ns].
+    pub fn plan_at(&mut self, t: u64, points_ned_m: &[[f32; 3]]) -> Result<(), LogError> {
         self.write_encoded(topics::PLAN, t, &decode::plan(t, points_ned_m))
+    }
+
+    /// Logs a simulator's true state at the log time `t` [ns] on the truth channels
+    /// ([`crate::truth`]): the pose, the transform to the true body frame, and the JSON state.
+    /// Closes the chunk when it is due.
+    pub fn truth(&mut self, t: u64, state: &TruthState) -> Result<(), LogError> {
+        self.write_encoded(topics::TRUTH_POSE, t, &state.pose(t))?;
+        self.write_encoded(topics::TRUTH_TF, t, &state.transform(t))?;
+        let value = serde_json::to_value(state).map_err(|e| LogError::Encode {
+            path: self.path.clone(),
+            topic: topics::TRUTH_STATE.to_string(),
+            why: e.to_string(),
+        })?;
+        let id = self.json_channel(
+            topics::TRUTH_STATE,
+            TRUTH_STATE_SCHEMA,
+            Some(TRUTH_STATE_DESCRIPTION),
+            &value,
+        )?;
+        self.write(id, t, value.to_string().as_bytes())?;
+        self.flush_if_due(t)
     }
 
     /// Writes a metadata record.
@@ -193,7 +230,11 @@ impl FlightLogWriter {
 
     /// Attaches a file (an uploaded trajectory) at `at`.
     pub fn attach(&mut self, at: Instant, name: &str, media_type: &str, data: &[u8]) -> Result<(), LogError> {
-        let t = self.clock.log_time_ns(at);
+        self.attach_at(self.clock.log_time_ns(at), name, media_type, data)
+    }
+
+    /// [`FlightLogWriter::attach`] at the log time `t` [ns].
+    pub fn attach_at(&mut self, t: u64, name: &str, media_type: &str, data: &[u8]) -> Result<(), LogError> {
         let a = Attachment {
             log_time: t,
             create_time: t,

@@ -67,6 +67,14 @@ impl Vehicle {
         Ok(Self { stack, applied_version: snap.version(), params, base, unreported: None })
     }
 
+    /// A vehicle around a stack its host built and configured itself (`cyb-sitl fly`, whose
+    /// options may set what no parameter holds). `params` is the record of that configuration: it
+    /// is applied over `base` only after it changes, so until then the stack flies exactly as
+    /// built.
+    pub fn from_stack(stack: FlightStack, params: ParamTable, base: StackConfig) -> Self {
+        Self { stack, applied_version: params.version(), params, base, unreported: None }
+    }
+
     /// Applies the parameter table if it changed since the last tick, then runs the stack.
     pub fn tick(&mut self, now: TimeUs) -> (RotorCommands, Applied) {
         let applied = self.apply_params();

@@ -1,5 +1,6 @@
 //! One headless SITL flight: takeoff → hover → mission → land, in lockstep.
 
+use crate::flight_log::{LogHeader, LoggedFlight, SitlLog};
 use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample, time_lag};
 use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
 use crate::report::{EstimationSummary, EstimatorReport, FlightReport, IndiReport, PlantErrorsReport};
@@ -8,12 +9,16 @@ use crate::truth_noise::{TruthNoise, TruthPerturber};
 use cyb_core::control::outer::MpcProblem;
 use cyb_core::estimation::{Eskf, EskfConfig};
 use cyb_core::graph::Trajectory;
+use cyb_core::scheduler::ActivePlan;
 use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
 use cyb_core::types::Odometry;
 use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind, OuterVariant};
+use cyb_endpoint::Vehicle;
+use cyb_flightlog::LogError;
 use cyb_missions::{Environment, FlightPlan, FlightPlanOptions, Mission};
+use cyb_params::{ParamId, ParamTable};
 use cyb_sim::{PlantErrors, SensorsConfig, SimConfig, Simulator};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
@@ -53,6 +58,12 @@ pub struct FlightOptions {
     /// Record every this many MPC solves while the mission trajectory flies (0: none), for the
     /// solver benchmarks' problem instances.
     pub record_mpc_every: u32,
+    /// Write the flight's log here ([`crate::flight_log`]); the file is replaced.
+    pub log: Option<PathBuf>,
+    /// The parameter table the flight was set up from, for the log's `cyb.parameters` (the CLI's
+    /// `--param` values, with the selection in `CTL_*`). `None`: the defaults with the selection.
+    /// The stack flies [`FlightOptions::stack`] either way.
+    pub params: Option<ParamTable>,
 }
 
 impl Default for FlightOptions {
@@ -77,6 +88,8 @@ impl Default for FlightOptions {
             truth_noise: TruthNoise::default(),
             record_trace: false,
             record_mpc_every: 0,
+            log: None,
+            params: None,
         }
     }
 }
@@ -126,6 +139,9 @@ pub struct FlightOutcome {
     pub trace: Vec<TraceSample>,
     /// MPC problems as posed in flight (empty unless [`FlightOptions::record_mpc_every`]).
     pub mpc_problems: Vec<MpcProblem>,
+    /// The log, when [`FlightOptions::log`] asked for one: written whole, or the error that
+    /// stopped it (the flight itself went on), which names the file.
+    pub log: Option<Result<LoggedFlight, String>>,
 }
 
 /// Why a flight could not start.
@@ -148,6 +164,9 @@ pub enum FlightError {
     /// The flight stack cannot be built.
     #[error("flight stack: {0}")]
     Stack(cyb_core::scheduler::StackError),
+    /// The log cannot be created.
+    #[error("--log {0}")]
+    Log(LogError),
 }
 
 /// Loads, plans and flies the mission at `path`.
@@ -155,7 +174,7 @@ pub fn fly_file(path: &Path, options: &FlightOptions) -> Result<FlightOutcome, F
     let mission = cyb_missions::load(path)?;
     let plan = cyb_missions::plan_flight(&mission, &options.plan)
         .map_err(|source| FlightError::Plan { path: path.to_path_buf(), source })?;
-    fly(&mission, &plan, options)
+    fly_from(&mission, &plan, options, Some(path))
 }
 
 /// Flies a planned mission.
@@ -163,6 +182,30 @@ pub fn fly(
     mission: &Mission,
     plan: &FlightPlan,
     options: &FlightOptions,
+) -> Result<FlightOutcome, FlightError> {
+    fly_from(mission, plan, options, None)
+}
+
+/// The parameter table of `options` for the log: the given one or the defaults, with the
+/// selection flown in `CTL_*`.
+fn params_flown(options: &FlightOptions, vehicle: &cyb_core::vehicle::VehicleParams) -> ParamTable {
+    let mut table = options.params.clone().unwrap_or_else(|| ParamTable::new(vehicle));
+    let sel = options.selection;
+    let index = |i: Option<usize>| i.unwrap_or(0) as f32;
+    // Each index names a compiled variant, so the table accepts it; a refusal keeps the old value.
+    let _ = table.set(ParamId::CtlOuter, index(OuterKind::ALL.iter().position(|k| *k == sel.outer)));
+    let _ = table.set(ParamId::CtlInner, index(InnerKind::ALL.iter().position(|k| *k == sel.inner)));
+    let _ =
+        table.set(ParamId::CtlEstimator, index(EstimatorKind::ALL.iter().position(|k| *k == sel.estimator)));
+    table
+}
+
+/// Flies a planned mission from `mission_file` (for the log's metadata).
+fn fly_from(
+    mission: &Mission,
+    plan: &FlightPlan,
+    options: &FlightOptions,
+    mission_file: Option<&Path>,
 ) -> Result<FlightOutcome, FlightError> {
     if options.plan.ground_z_m != 0.0 {
         return Err(FlightError::Sim(format!(
@@ -198,6 +241,23 @@ pub fn fly(
     if options.selection.estimator == EstimatorKind::Eskf {
         let _ = stack.set_estimator(EstimatorVariant::Eskf(Eskf::new(options.eskf)));
     }
+    // The vehicle the firmware's endpoint reads its telemetry from; no parameter changes in
+    // flight, so it ticks the stack exactly as built.
+    let params = params_flown(options, &vehicle);
+    let mut log = match &options.log {
+        Some(path) => {
+            let header = LogHeader {
+                seed: options.seed,
+                mission: &mission.name,
+                mission_file,
+                params: &params,
+                trajectory: &plan.trajectory,
+            };
+            Some(SitlLog::create(path, &header).map_err(FlightError::Log)?)
+        }
+        None => None,
+    };
+    let mut v = Vehicle::from_stack(stack, params, options.stack);
 
     let uses_truth = options.selection.estimator == EstimatorKind::Truth;
     let mut perturber = TruthPerturber::new(options.truth_noise, options.seed);
@@ -222,16 +282,18 @@ pub fn fly(
     let mut step: u64 = 0;
     let mut mpc_problems = Vec::new();
     let mut last_solves = 0u32;
+    let mut tracking_m = Vec::new();
 
     let wall = Instant::now();
     loop {
         let now = sim.time();
-        feed.feed(&mut sim, &mut stack, |stack, fix| inject(&mut faults, stack, fix));
+        feed.feed(&mut sim, v.stack_mut(), |stack, fix| inject(&mut faults, stack, fix));
         if uses_truth {
-            feed_truth(&sim, &mut stack, &perturber.perturb(&sim.truth()));
+            feed_truth(&sim, v.stack_mut(), &perturber.perturb(&sim.truth()));
         }
         // The plan starts on the ground where the vehicle stands, so it flies straight from idle.
         if armed_at.is_none() && now >= arm_at {
+            let stack = v.stack_mut();
             let started = stack.arm(now).is_ok() && stack.start_trajectory(now).is_ok();
             if started {
                 armed_at = Some(now);
@@ -239,10 +301,17 @@ pub fn fly(
                 arm_refusals += 1;
             }
         }
-        let commands = stack.tick(now);
+        let (commands, _) = v.tick(now);
+        if let Some(l) = log.as_mut() {
+            l.step(now, &mut v, &sim);
+        }
+        let stack = v.stack();
+        if let Some(e) = tracking_error_m(stack) {
+            tracking_m.push(e);
+        }
         if options.record_mpc_every > 0
             && stack.mode() == FlightMode::Trajectory
-            && let Some(p) = mpc_problem(&stack)
+            && let Some(p) = mpc_problem(stack)
             && p.solves != last_solves
         {
             last_solves = p.solves;
@@ -257,7 +326,7 @@ pub fn fly(
         // Estimation error every 10 physics steps while armed.
         if armed_at.is_some()
             && step.is_multiple_of(10)
-            && let Some((estimate, covariance)) = estimator_view(&stack)
+            && let Some((estimate, covariance)) = estimator_view(stack)
         {
             let truth = &truth_now;
             est_errors.add(truth, &estimate, covariance.as_ref());
@@ -296,7 +365,7 @@ pub fn fly(
                 estimated_position_m: e,
                 throttle,
                 truth: truth_now,
-                estimate: estimator_view(&stack).map(|(s, _)| s),
+                estimate: estimator_view(stack).map(|(s, _)| s),
             });
         }
 
@@ -307,6 +376,8 @@ pub fn fly(
     }
     let wall_s = wall.elapsed().as_secs_f64();
     let sim_s = sim.time().as_secs_f64();
+    let stack = v.stack();
+    let tracking = ErrorStats::of(&tracking_m);
 
     // The planned path of the mission segment, sampled every millisecond.
     let (path, ref_max_speed_mps) = mission_path(plan);
@@ -374,6 +445,9 @@ pub fn fly(
         p95_error_m: stats.p95,
         max_error_m: stats.max,
         rms_error_true_m: stats_true.rms,
+        tracking_rms_m: tracking.rms,
+        tracking_max_m: tracking.max,
+        tracking_samples: tracking.count,
         p95_error_true_m: stats_true.p95,
         max_error_true_m: stats_true.max,
         samples: stats.count,
@@ -386,7 +460,60 @@ pub fn fly(
         inner_fallbacks: stack.counters().inner_fallbacks,
         saturated_allocations: stack.counters().saturated_allocations,
     };
-    Ok(FlightOutcome { report, trace, mpc_problems })
+    let log = log.map(|l| {
+        let arm_s = armed_at.map(|t| t.as_secs_f64());
+        l.finish(sitl_metadata(&report, options, arm_s, plan)).map_err(|e| e.to_string())
+    });
+    Ok(FlightOutcome { report, trace, mpc_problems, log })
+}
+
+/// The controllers' tracking error now, as CYB_CONTROLLER_STATUS carries it (the estimate's
+/// distance to the reference, [m]), while the loaded trajectory flies (CYB_TRAJECTORY_PROGRESS
+/// says ACTIVE); `None` otherwise.
+fn tracking_error_m(stack: &FlightStack) -> Option<f64> {
+    let flying_it = stack.mode() == FlightMode::Trajectory && stack.plan_progress().0 == ActivePlan::Loaded;
+    let s = stack.state().filter(|_| flying_it)?;
+    Some(f64::from((s.position_m - stack.reference().flat.position_m).norm()))
+}
+
+/// The log's `cyb.sitl` metadata: how the flight was set up, and its plan's times in log time
+/// [s since boot] (`armed_at_s` + the plan's own times).
+fn sitl_metadata(
+    report: &FlightReport,
+    options: &FlightOptions,
+    armed_at_s: Option<f64>,
+    plan: &FlightPlan,
+) -> std::collections::BTreeMap<String, String> {
+    let w = &options.sim.wind;
+    let mut m = std::collections::BTreeMap::from([
+        ("seed".to_string(), report.seed.to_string()),
+        ("mission".to_string(), report.mission.clone()),
+        ("outer".to_string(), report.outer.clone()),
+        ("inner".to_string(), report.inner.clone()),
+        ("estimator".to_string(), report.estimator.name.clone()),
+        ("position_source".to_string(), report.estimator.position_source.clone()),
+        ("log_time".to_string(), "simulated time since boot [ns]".to_string()),
+        ("physics_rate_hz".to_string(), options.sim.physics_rate_hz.to_string()),
+        ("truth_rate_hz".to_string(), (1e6 / crate::flight_log::TRUTH_INTERVAL_US as f64).to_string()),
+        ("wind_mean_enu_mps".to_string(), format!("{},{},{}", w.mean_mps.x, w.mean_mps.y, w.mean_mps.z)),
+        (
+            "gust_std_mps".to_string(),
+            format!("{},{},{}", w.gust_std_mps.x, w.gust_std_mps.y, w.gust_std_mps.z),
+        ),
+        ("plant_errors".to_string(), report.plant_errors.applied.join("; ")),
+        ("completed".to_string(), report.completed.to_string()),
+    ]);
+    if let Some(a) = armed_at_s {
+        for (k, t) in [
+            ("armed_at_s", 0.0),
+            ("mission_start_s", plan.mission_start_s),
+            ("mission_end_s", plan.mission_end_s),
+            ("landing_end_s", plan.landing_end_s),
+        ] {
+            m.insert(k.to_string(), (a + t).to_string());
+        }
+    }
+    m
 }
 
 /// The MPC outer loop's last problem, when an MPC flies.

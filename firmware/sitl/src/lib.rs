@@ -5,6 +5,7 @@
 //! clock and applies the rotor commands; it forks none of the flight logic.
 
 pub mod flight;
+pub mod flight_log;
 pub mod fly_flags;
 pub mod metrics;
 pub mod model_errors;

@@ -164,6 +164,11 @@ struct FlyArgs {
     /// Print exactly one JSON object instead of a summary.
     #[arg(long)]
     json: bool,
+    /// Write the flight's log here: an MCAP file in the ground station's format (docs/logs.md)
+    /// with the simulator's ground truth beside the vehicle's stream, in simulated time, the same
+    /// bytes for the same seed. An existing file is replaced, as `cyb record` replaces one.
+    #[arg(long, value_name = "FILE.mcap")]
+    log: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -237,6 +242,7 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
     let tuned = apply_params(&options.sim.vehicle, base, &assignments)?;
     options.stack = tuned.stack;
     options.eskf = tuned.eskf;
+    let mut table = tuned.table;
     if let Some(rate) = args.physics_rate_hz {
         if !(rate.is_finite() && (1000.0..=100_000.0).contains(&rate)) {
             return Err(format!("--physics-rate-hz {rate}: must be between 1000 and 100000"));
@@ -265,6 +271,8 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
     options.plant_errors = plant_flags.to_plant_errors(&options.sim.vehicle)?;
     if args.no_latency_compensation {
         options.eskf.latency_compensation = false;
+        // The log's snapshot says what flew; the flag's value is in range, so this is accepted.
+        let _ = table.set(cyb_params::ParamId::EkfLatComp, 0.0);
     }
     // Given, the flag wins over GEO_GAIN_SET; absent, the table's choice (matched by default) stays.
     let gains = match args.outer_gains.as_deref() {
@@ -272,8 +280,11 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         Some("standard") => Some(cyb_core::control::outer::GeometricGains::default()),
         _ => None,
     };
-    if gains.is_some() {
+    if let Some(set) = args.outer_gains.as_deref() {
         options.stack.geometric_gains = gains;
+        if let Some(i) = cyb_params::choices::GeoGainSet::LABELS.iter().position(|l| *l == set) {
+            let _ = table.set(cyb_params::ParamId::GeoGainSet, i as f32);
+        }
     }
     options.position_source = match args.position_source.as_deref() {
         Some("mocap") => Some(PositionSource::MoCap),
@@ -312,12 +323,62 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         options.truth_noise.position_std_m = std;
         options.truth_noise.velocity_std_mps = 10.0 * std;
     }
+    options.params = Some(table);
+    if let Some(path) = &args.log {
+        check_log_path(path)?;
+    }
+    options.log = args.log.clone();
     let outcome = fly_file(&args.mission, &options).map_err(|e| e.to_string())?;
+    let log = match outcome.log {
+        None => None,
+        Some(Ok(l)) => Some(l),
+        Some(Err(e)) => {
+            // The flight is whole even when its log is not: its report first, then the error.
+            println!("{}", outcome.report);
+            return Err(format!(
+                "--log: {e}; the log is incomplete (cyb log recover reads what was written)"
+            ));
+        }
+    };
     if args.json {
-        let json = serde_json::to_string(&outcome.report).map_err(|e| format!("report: {e}"))?;
+        let mut json = serde_json::to_value(&outcome.report).map_err(|e| format!("report: {e}"))?;
+        if let (Some(l), Some(o)) = (&log, json.as_object_mut()) {
+            o.insert(
+                "log".into(),
+                serde_json::json!({
+                    "file": l.path.display().to_string(),
+                    "frames": l.frames,
+                    "truth_samples": l.truth_samples,
+                }),
+            );
+        }
         println!("{json}");
     } else {
         println!("{}", outcome.report);
+        if let Some(l) = &log {
+            println!(
+                "log       {}: {} frames, {} truth samples",
+                l.path.display(),
+                l.frames,
+                l.truth_samples
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a `--log` path that cannot be a log before anything flies: a directory, or one whose
+/// folder does not exist (creating the file reports the rest, such as a read-only folder).
+fn check_log_path(path: &std::path::Path) -> Result<(), String> {
+    if path.is_dir() {
+        return Err(format!(
+            "--log {}: is a directory; give a file name such as flight.mcap",
+            path.display()
+        ));
+    }
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !folder.is_dir() {
+        return Err(format!("--log {}: the folder {} does not exist", path.display(), folder.display()));
     }
     Ok(())
 }

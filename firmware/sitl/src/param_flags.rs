@@ -78,6 +78,8 @@ pub struct FlyParams {
     pub stack: StackConfig,
     /// The ESKF configuration (`EKF_*`; the fields no parameter holds as `EskfConfig::default()`).
     pub eskf: EskfConfig,
+    /// The table the configurations came from (for the log's parameter snapshot).
+    pub table: ParamTable,
 }
 
 /// Why `fly` does not read `id`, for the parameters it has another way to set or no use for.
@@ -139,7 +141,7 @@ pub fn apply_params(
     let snap = table.snapshot();
     // The table refuses any set that breaks a configuration, so this cannot fail.
     let stack = snap.stack_config_over(base).map_err(|e| format!("parameters: {e}"))?;
-    Ok(FlyParams { stack, eskf: snap.eskf_config() })
+    Ok(FlyParams { stack, eskf: snap.eskf_config(), table })
 }
 
 #[cfg(test)]

@@ -203,6 +203,14 @@ pub struct FlightReport {
     pub max_error_m: f64,
     /// RMS contour error of the true position [m].
     pub rms_error_true_m: f64,
+    /// RMS of the controllers' tracking error (the estimate's distance to the reference point,
+    /// CYB_CONTROLLER_STATUS.tracking_error) every physics step while the trajectory flies,
+    /// takeoff to touchdown: what `cyb log summary` samples at 20 Hz [m].
+    pub tracking_rms_m: f64,
+    /// Largest tracking error, the same samples [m].
+    pub tracking_max_m: f64,
+    /// Tracking error samples.
+    pub tracking_samples: usize,
     /// RMS time lag behind the plan over the mission segment, after a monotone alignment [s].
     pub lag_rms_s: f64,
     /// Largest time lag (or lead) [s].
@@ -265,6 +273,11 @@ impl fmt::Display for FlightReport {
             f,
             "error     rms {:.3} m  p95 {:.3} m  max {:.3} m   (true position: rms {:.3} m)",
             self.rms_error_m, self.p95_error_m, self.max_error_m, self.rms_error_true_m
+        )?;
+        writeln!(
+            f,
+            "tracking  rms {:.3} m  max {:.3} m   (estimate to reference, takeoff to touchdown)",
+            self.tracking_rms_m, self.tracking_max_m
         )?;
         writeln!(
             f,

@@ -8,7 +8,7 @@
 
 pub mod link;
 pub mod param_file;
-mod sim_state;
+pub(crate) mod sim_state;
 
 use crate::PositionSource;
 use crate::sensor_feed::{SensorFeed, feed_truth};
