@@ -77,3 +77,53 @@ impl TruthState {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> TruthState {
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        TruthState {
+            time_us: 1_500_000,
+            position_enu_m: [1.0, 2.0, 3.0],
+            velocity_enu_mps: [0.5, 0.0, -0.25],
+            // A quarter turn about up: the body faces north.
+            attitude_wxyz: [h, 0.0, 0.0, h],
+            body_rate_flu_radps: [0.0, 0.0, 0.1],
+            acceleration_enu_mps2: [0.0; 3],
+            rotor_speed_radps: vec![1000.0; 4],
+            thrust_n: 5.9,
+            wind_enu_mps: [0.0; 3],
+        }
+    }
+
+    #[test]
+    fn the_pose_and_transform_carry_the_truth_in_world_to_the_true_body_frame() {
+        let s = sample();
+        let p = s.pose(1_500_000_000);
+        assert_eq!(p.frame_id, "world");
+        assert_eq!(p.timestamp, Some(foxglove::messages::Timestamp::new(1, 500_000_000)));
+        let pose = p.pose.unwrap();
+        let v = pose.position.unwrap();
+        assert_eq!((v.x, v.y, v.z), (1.0, 2.0, 3.0));
+        let q = pose.orientation.unwrap();
+        assert_eq!((q.w, q.x, q.y, q.z), (s.attitude_wxyz[0], 0.0, 0.0, s.attitude_wxyz[3]));
+        let tf = s.transform(1_500_000_000);
+        assert_eq!((tf.parent_frame_id.as_str(), tf.child_frame_id.as_str()), ("world", "base_link_truth"));
+        assert_eq!(tf.translation, pose.position);
+        assert_eq!(tf.rotation, pose.orientation);
+    }
+
+    #[test]
+    fn the_state_schema_lists_every_field_and_says_what_it_is() {
+        let value = serde_json::to_value(sample()).unwrap();
+        let schema = crate::json_schema::described(TRUTH_STATE_SCHEMA, TRUTH_STATE_DESCRIPTION, &value);
+        assert_eq!(schema["title"], "cyb.TruthState");
+        assert!(schema["description"].as_str().unwrap().contains("not the estimate"));
+        for (field, ty) in [("time_us", "integer"), ("position_enu_m", "array"), ("thrust_n", "number")] {
+            assert_eq!(schema["properties"][field]["type"], ty, "{field}");
+        }
+        assert_eq!(value["rotor_speed_radps"].as_array().unwrap().len(), 4);
+    }
+}
