@@ -130,6 +130,22 @@ def test_a_sitl_log_reads_as_a_recording_with_its_truth(tmp_path):
     assert s["duration_s"] == pytest.approx(report["sim_time_s"], abs=0.01)
     assert s["position_rejected"] == report["estimator"]["rejected"]
 
+    # A log cut short (as by a kill mid-flight: `fly` writes no summary until it ends) is
+    # rewritten whole by `cyb log recover`; the Python reader then finds the first frames of
+    # the whole log, in order, and the truth up to the cut.
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(log.read_bytes()[: log.stat().st_size // 2])
+    rec = cyb(None, "log", "recover", str(cut), "--json", check=0).json()
+    assert rec["ok"] and rec["truncated"], rec
+    with open(cut, "rb") as f, open(log, "rb") as g:
+        kept = [m.data for _, _, m in make_reader(f, validate_crcs=True).iter_messages(topics=["/mavlink"])]
+        whole = [m.data for _, _, m in make_reader(g).iter_messages(topics=["/mavlink"])]
+    assert 0.3 * len(whole) < len(kept) < len(whole) and kept == whole[: len(kept)]
+    with open(cut, "rb") as f:
+        truth_kept = sum(1 for _ in make_reader(f, decoder_factories=[DecoderFactory()])
+                         .iter_decoded_messages(topics=["/truth/pose"]))
+    assert 0.3 * len(poses) < truth_kept < len(poses), (truth_kept, len(poses))
+
     # Deterministic: the same seed again gives the same bytes.
     again = tmp_path / "again.mcap"
     fly(again)

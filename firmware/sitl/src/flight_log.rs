@@ -184,7 +184,7 @@ pub fn truth_state(sim: &Simulator) -> TruthState {
         attitude_wxyz: [q.w, q.i, q.j, q.k],
         body_rate_flu_radps: v3(&t.body_rate_radps),
         acceleration_enu_mps2: v3(&t.acceleration_mps2),
-        rotor_speed_radps: t.rotor_speed_radps[..t.rotor_count].to_vec(),
+        rotor_speed_radps: t.rotor_speed_radps.iter().take(t.rotor_count).copied().collect(),
         thrust_n: t.thrust_n,
         wind_enu_mps: v3(&t.wind_mps),
     }
