@@ -1,6 +1,6 @@
 //! One headless SITL flight: takeoff → hover → mission → land, in lockstep.
 
-use crate::flight_log::{LogHeader, LoggedFlight, SitlLog};
+use crate::flight_log::{LogHeader, LoggedFlight, SitlLog, params_flown, sitl_metadata};
 use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample, time_lag};
 use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
 use crate::report::{EstimationSummary, EstimatorReport, FlightReport, IndiReport, PlantErrorsReport};
@@ -18,7 +18,7 @@ use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVarian
 use cyb_endpoint::Vehicle;
 use cyb_flightlog::LogError;
 use cyb_missions::{Environment, FlightPlan, FlightPlanOptions, Mission};
-use cyb_params::{ParamId, ParamTable};
+use cyb_params::ParamTable;
 use cyb_sim::{PlantErrors, SensorsConfig, SimConfig, Simulator};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
@@ -184,20 +184,6 @@ pub fn fly(
     options: &FlightOptions,
 ) -> Result<FlightOutcome, FlightError> {
     fly_from(mission, plan, options, None)
-}
-
-/// The parameter table of `options` for the log: the given one or the defaults, with the
-/// selection flown in `CTL_*`.
-fn params_flown(options: &FlightOptions, vehicle: &cyb_core::vehicle::VehicleParams) -> ParamTable {
-    let mut table = options.params.clone().unwrap_or_else(|| ParamTable::new(vehicle));
-    let sel = options.selection;
-    let index = |i: Option<usize>| i.unwrap_or(0) as f32;
-    // Each index names a compiled variant, so the table accepts it; a refusal keeps the old value.
-    let _ = table.set(ParamId::CtlOuter, index(OuterKind::ALL.iter().position(|k| *k == sel.outer)));
-    let _ = table.set(ParamId::CtlInner, index(InnerKind::ALL.iter().position(|k| *k == sel.inner)));
-    let _ =
-        table.set(ParamId::CtlEstimator, index(EstimatorKind::ALL.iter().position(|k| *k == sel.estimator)));
-    table
 }
 
 /// Flies a planned mission from `mission_file` (for the log's metadata).
@@ -474,46 +460,6 @@ fn tracking_error_m(stack: &FlightStack) -> Option<f64> {
     let flying_it = stack.mode() == FlightMode::Trajectory && stack.plan_progress().0 == ActivePlan::Loaded;
     let s = stack.state().filter(|_| flying_it)?;
     Some(f64::from((s.position_m - stack.reference().flat.position_m).norm()))
-}
-
-/// The log's `cyb.sitl` metadata: how the flight was set up, and its plan's times in log time
-/// [s since boot] (`armed_at_s` + the plan's own times).
-fn sitl_metadata(
-    report: &FlightReport,
-    options: &FlightOptions,
-    armed_at_s: Option<f64>,
-    plan: &FlightPlan,
-) -> std::collections::BTreeMap<String, String> {
-    let w = &options.sim.wind;
-    let mut m = std::collections::BTreeMap::from([
-        ("seed".to_string(), report.seed.to_string()),
-        ("mission".to_string(), report.mission.clone()),
-        ("outer".to_string(), report.outer.clone()),
-        ("inner".to_string(), report.inner.clone()),
-        ("estimator".to_string(), report.estimator.name.clone()),
-        ("position_source".to_string(), report.estimator.position_source.clone()),
-        ("log_time".to_string(), "simulated time since boot [ns]".to_string()),
-        ("physics_rate_hz".to_string(), options.sim.physics_rate_hz.to_string()),
-        ("truth_rate_hz".to_string(), (1e6 / crate::flight_log::TRUTH_INTERVAL_US as f64).to_string()),
-        ("wind_mean_enu_mps".to_string(), format!("{},{},{}", w.mean_mps.x, w.mean_mps.y, w.mean_mps.z)),
-        (
-            "gust_std_mps".to_string(),
-            format!("{},{},{}", w.gust_std_mps.x, w.gust_std_mps.y, w.gust_std_mps.z),
-        ),
-        ("plant_errors".to_string(), report.plant_errors.applied.join("; ")),
-        ("completed".to_string(), report.completed.to_string()),
-    ]);
-    if let Some(a) = armed_at_s {
-        for (k, t) in [
-            ("armed_at_s", 0.0),
-            ("mission_start_s", plan.mission_start_s),
-            ("mission_end_s", plan.mission_end_s),
-            ("landing_end_s", plan.landing_end_s),
-        ] {
-            m.insert(k.to_string(), (a + t).to_string());
-        }
-    }
-    m
 }
 
 /// The MPC outer loop's last problem, when an MPC flies.

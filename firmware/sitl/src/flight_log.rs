@@ -17,12 +17,16 @@
 //! options alone: the same flight gives the same bytes. Nothing is dropped: the writer runs in the
 //! flight loop. The first write error stops the log (the flight goes on) and is reported at the end.
 
+use crate::FlightOptions;
+use crate::report::FlightReport;
 use crate::run::sim_state::sim_state;
 use cyb_core::graph::Trajectory;
 use cyb_core::time::TimeUs;
 use cyb_core::trajectory::PiecewisePolynomial;
+use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
 use cyb_endpoint::{Endpoint, EndpointConfig, Vehicle};
 use cyb_flightlog::{FlightLogWriter, LogClock, LogError, TruthState, topics};
+use cyb_missions::FlightPlan;
 use cyb_params::{ParamId, ParamTable};
 use cyb_protocol::framing::Encoder;
 use cyb_protocol::ned::Ned;
@@ -170,6 +174,60 @@ impl SitlLog {
         let frames = self.writer.finish()?;
         Ok(LoggedFlight { path, frames, truth_samples: self.truth_samples })
     }
+}
+
+/// The parameter table of `options` for the log: the given one or the defaults, with the
+/// selection flown in `CTL_*`.
+pub fn params_flown(options: &FlightOptions, vehicle: &cyb_core::vehicle::VehicleParams) -> ParamTable {
+    let mut table = options.params.clone().unwrap_or_else(|| ParamTable::new(vehicle));
+    let sel = options.selection;
+    let index = |i: Option<usize>| i.unwrap_or(0) as f32;
+    // Each index names a compiled variant, so the table accepts it; a refusal keeps the old value.
+    let _ = table.set(ParamId::CtlOuter, index(OuterKind::ALL.iter().position(|k| *k == sel.outer)));
+    let _ = table.set(ParamId::CtlInner, index(InnerKind::ALL.iter().position(|k| *k == sel.inner)));
+    let _ =
+        table.set(ParamId::CtlEstimator, index(EstimatorKind::ALL.iter().position(|k| *k == sel.estimator)));
+    table
+}
+
+/// The log's `cyb.sitl` metadata: how the flight was set up, and its plan's times in log time
+/// [s since boot] (`armed_at_s` + the plan's own times).
+pub fn sitl_metadata(
+    report: &FlightReport,
+    options: &FlightOptions,
+    armed_at_s: Option<f64>,
+    plan: &FlightPlan,
+) -> BTreeMap<String, String> {
+    let w = &options.sim.wind;
+    let mut m = BTreeMap::from([
+        ("seed".to_string(), report.seed.to_string()),
+        ("mission".to_string(), report.mission.clone()),
+        ("outer".to_string(), report.outer.clone()),
+        ("inner".to_string(), report.inner.clone()),
+        ("estimator".to_string(), report.estimator.name.clone()),
+        ("position_source".to_string(), report.estimator.position_source.clone()),
+        ("log_time".to_string(), "simulated time since boot [ns]".to_string()),
+        ("physics_rate_hz".to_string(), options.sim.physics_rate_hz.to_string()),
+        ("truth_rate_hz".to_string(), (1e6 / TRUTH_INTERVAL_US as f64).to_string()),
+        ("wind_mean_enu_mps".to_string(), format!("{},{},{}", w.mean_mps.x, w.mean_mps.y, w.mean_mps.z)),
+        (
+            "gust_std_mps".to_string(),
+            format!("{},{},{}", w.gust_std_mps.x, w.gust_std_mps.y, w.gust_std_mps.z),
+        ),
+        ("plant_errors".to_string(), report.plant_errors.applied.join("; ")),
+        ("completed".to_string(), report.completed.to_string()),
+    ]);
+    if let Some(a) = armed_at_s {
+        for (k, t) in [
+            ("armed_at_s", 0.0),
+            ("mission_start_s", plan.mission_start_s),
+            ("mission_end_s", plan.mission_end_s),
+            ("landing_end_s", plan.landing_end_s),
+        ] {
+            m.insert(k.to_string(), (a + t).to_string());
+        }
+    }
+    m
 }
 
 /// The simulator's truth now, for the truth channels.
