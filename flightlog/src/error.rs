@@ -15,7 +15,7 @@ pub enum LogError {
         source: std::io::Error,
     },
     /// The MCAP library refused a record, or the file is not MCAP.
-    #[error("{path}: {source}")]
+    #[error("{}: {}", .path.display(), mcap_why(.source))]
     Mcap {
         /// The file.
         path: PathBuf,
@@ -32,4 +32,13 @@ pub enum LogError {
         /// Why.
         why: String,
     },
+}
+
+/// What the MCAP library's error says, with the operating system's reason for an I/O error
+/// (which its own message leaves out: "No space left on device" rather than only "I/O error").
+fn mcap_why(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(io) => format!("{e}: {io}"),
+        other => other.to_string(),
+    }
 }

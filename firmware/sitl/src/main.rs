@@ -334,7 +334,12 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         Some(Ok(l)) => Some(l),
         Some(Err(e)) => {
             // The flight is whole even when its log is not: its report first, then the error.
-            println!("{}", outcome.report);
+            if args.json {
+                let json = serde_json::to_string(&outcome.report).map_err(|e| format!("report: {e}"))?;
+                println!("{json}");
+            } else {
+                println!("{}", outcome.report);
+            }
             return Err(format!(
                 "--log: {e}; the log is incomplete (cyb log recover reads what was written)"
             ));

@@ -241,6 +241,14 @@ fn bad_log_paths_are_refused_before_flying_and_an_old_file_is_replaced() {
         assert!(!stderr.contains("panicked") && stderr.trim_end().lines().count() == 1, "{stderr}");
     }
     assert!(!missing.exists());
+    // A device that takes no bytes (Linux's full device): the writer's error, with the reason.
+    if Path::new("/dev/full").exists() {
+        let out = sitl(&["fly", "--mission", m, "--log", "/dev/full"]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains("--log /dev/full") && stderr.contains("No space left"), "{stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
     // A file there is replaced, as `cyb record` replaces one.
     let old = dir.file("old.mcap");
     std::fs::write(&old, b"not a log").unwrap();
