@@ -426,3 +426,25 @@ fn a_base_config_keeps_what_the_table_does_not_hold_across_retunes() {
     assert_eq!(v.stack().config().mpc.weights.contour, 300.0);
     assert!(v.stack().config().emulate_solve_delay);
 }
+
+#[test]
+fn a_stack_built_elsewhere_flies_as_built_until_its_table_changes() {
+    use crate::vehicle::Applied;
+    use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
+    let vehicle = VehicleParams::reference();
+    let table = ParamTable::new(&vehicle);
+    // A weight no parameter default gives: the host's own configuration.
+    let mut config = StackConfig::default();
+    config.mpc.weights.contour = 1234.0;
+    let selection =
+        Selection { outer: OuterKind::Geometric, inner: InnerKind::Indi, estimator: EstimatorKind::Eskf };
+    let stack = FlightStack::new(vehicle, config, selection).unwrap();
+    let mut v = Vehicle::from_stack(stack, table, StackConfig::default());
+    for t in 1..=50 {
+        assert_eq!(v.tick(TimeUs(t * 1000)).1, Applied::Unchanged);
+    }
+    assert_eq!(v.stack().config().mpc.weights.contour, 1234.0, "not overwritten by the table's default");
+    v.params_mut().set(ParamId::MpcWContour, 300.0).unwrap();
+    assert_eq!(v.tick(TimeUs(51_000)).1, Applied::Retuned);
+    assert_eq!(v.stack().config().mpc.weights.contour, 300.0);
+}
