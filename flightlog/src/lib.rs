@@ -22,7 +22,8 @@
 //! compressed and closed once [`FLUSH_INTERVAL`] of log time has passed (the caller's ticks
 //! close them when traffic stops), so a writer killed with SIGKILL loses about that much of
 //! what reached it; such a file has no summary, [`read`] still reads it, and [`recover`]
-//! rewrites it whole. [`FlightSummary`] gives the paper's columns from the raw frames.
+//! rewrites it whole. [`FlightSummary`] gives the paper's columns from the raw frames, and
+//! [`FlightTrack`] the data of its flight figures (paths, speed, tracking error).
 
 pub mod clock;
 pub mod decode;
@@ -32,11 +33,13 @@ pub mod read;
 pub mod recover;
 pub mod summary;
 pub mod topics;
+pub mod track;
 pub mod writer;
 
 pub use clock::LogClock;
 pub use error::LogError;
-pub use read::{LogContents, LoggedFrame, read, read_file};
+pub use read::{LogContents, LoggedFrame, LoggedPlan, read, read_file};
 pub use recover::{Recovered, recover};
 pub use summary::{FlightSummary, Stats};
+pub use track::{ErrorSample, FlightTrack, PathSample, PlanSource, TrackError};
 pub use writer::{FLUSH_INTERVAL, FlightLogWriter};

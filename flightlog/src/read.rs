@@ -1,9 +1,15 @@
 //! Reading a flight log back, also one that was cut short (no summary, a half-written chunk at
 //! the end): every record up to the first that does not read is kept, and the reason the rest
 //! did not read is reported.
+//!
+//! Besides the raw frames, the planned paths of the `/plan` channel are decoded (they exist only
+//! there, not in the MAVLink stream); a plan message that does not decode is counted in
+//! [`LogContents::bad_plans`] and left out.
 
 use crate::error::LogError;
 use crate::topics;
+use foxglove::Decode;
+use foxglove::messages::PosesInFrame;
 use mcap::read::{ChunkFlattener, Options};
 use mcap::records::Record;
 use std::collections::BTreeMap;
@@ -16,6 +22,15 @@ pub struct LoggedFrame {
     pub log_time_ns: u64,
     /// The frame, byte for byte.
     pub raw: Vec<u8>,
+}
+
+/// A planned path of the `/plan` channel (an accepted upload).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoggedPlan {
+    /// When it was logged [ns since the Unix epoch].
+    pub log_time_ns: u64,
+    /// Its points in world ENU [m].
+    pub points_enu_m: Vec<[f64; 3]>,
 }
 
 /// A channel of the log.
@@ -40,6 +55,10 @@ pub struct LogContents {
     pub metadata: BTreeMap<String, BTreeMap<String, String>>,
     /// Attachments: name, media type and size [bytes].
     pub attachments: Vec<(String, String, usize)>,
+    /// The planned paths, in file order.
+    pub plans: Vec<LoggedPlan>,
+    /// `/plan` messages that did not decode as `foxglove.PosesInFrame`.
+    pub bad_plans: usize,
     /// Why reading stopped before the end, for a file cut short.
     pub truncated: Option<String>,
     /// Whether the file ends with its footer (it was closed properly).
@@ -82,6 +101,19 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<LogContents, LogError> {
                 }
                 if topic == topics::MAVLINK {
                     out.frames.push(LoggedFrame { log_time_ns: header.log_time, raw: data.into_owned() });
+                } else if topic == topics::PLAN {
+                    match PosesInFrame::decode(data.as_ref()) {
+                        Ok(p) => out.plans.push(LoggedPlan {
+                            log_time_ns: header.log_time,
+                            points_enu_m: p
+                                .poses
+                                .iter()
+                                .filter_map(|pose| pose.position)
+                                .map(|v| [v.x, v.y, v.z])
+                                .collect(),
+                        }),
+                        Err(_) => out.bad_plans += 1,
+                    }
                 }
             }
             Record::Metadata(m) => {
