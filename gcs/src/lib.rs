@@ -4,6 +4,7 @@
 //! - [`client`]: the vehicle client, one task that owns the link, and the async protocols on it
 //!   (commands, parameters, trajectory upload, telemetry subscriptions).
 //! - [`cli`]: the `cyb` command line on top of the client.
+//! - [`plot`]: figures of flight logs (`cyb log plot`).
 //!
 //! The TUI (a later issue) shares the client.
 
@@ -11,5 +12,6 @@ pub mod cli;
 pub mod client;
 pub mod link;
 pub mod param_text;
+pub mod plot;
 pub mod recorder;
 pub mod tui;

@@ -1,4 +1,5 @@
-//! `cyb log info|recover FILE`: what a flight log holds, and a log cut short rewritten whole.
+//! `cyb log info|summary|recover|plot`: what a flight log holds, its summary, a log cut short
+//! rewritten whole, and its figures (`plot`, in [`super::plot_cmd`]).
 
 use super::error::{CliError, CliResult};
 use super::output::Output;
@@ -31,6 +32,19 @@ pub enum LogCommand {
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
     },
+    /// The paper's Fig. 4 for one log (planned and executed path coloured by speed, tracking
+    /// error over time with its mean), or with --envelope Fig. 5a over several (average speed
+    /// against RMS tracking error). PNG or SVG by the output's extension.
+    Plot {
+        /// The log (with --envelope: the logs).
+        files: Vec<PathBuf>,
+        /// Write the figure here (.png or .svg).
+        #[arg(short = 'o', long = "output")]
+        output: PathBuf,
+        /// Fig. 5a over the logs instead of Fig. 4 of one.
+        #[arg(long)]
+        envelope: bool,
+    },
 }
 
 /// `cyb log …`.
@@ -39,6 +53,7 @@ pub fn run(out: &Output, c: &LogCommand) -> CliResult {
         LogCommand::Info { file } => info(out, file),
         LogCommand::Summary { file } => summary(out, file),
         LogCommand::Recover { file, output } => recover_cmd(out, file, output.as_deref()),
+        LogCommand::Plot { files, output, envelope } => super::plot_cmd::run(out, files, output, *envelope),
     }
 }
 

@@ -9,6 +9,7 @@ pub mod error;
 mod log_cmd;
 mod output;
 mod params_cmd;
+mod plot_cmd;
 mod record_cmd;
 mod replay_cmd;
 mod session;
@@ -122,7 +123,7 @@ pub enum Command {
     Record(record_cmd::RecordArgs),
     /// Send a flight log's MAVLink frames again, with their original timing, to any ground station.
     Replay(replay_cmd::ReplayArgs),
-    /// Flight logs: what one holds, its summary, recovering one cut short.
+    /// Flight logs: what one holds, its summary, recovering one cut short, its figures.
     #[command(subcommand)]
     Log(log_cmd::LogCommand),
     /// The terminal ground station on --link (press ? for the keys).
