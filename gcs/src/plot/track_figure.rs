@@ -23,7 +23,7 @@ const Y_LABELS: u32 = 80;
 /// Samples further apart than this [s] (two active stretches) are not joined.
 const GAP_S: f64 = 0.5;
 /// Width of the executed path [px]; the plan's dashes are drawn over it, narrower.
-const EXECUTED_WIDTH: u32 = 4;
+const EXECUTED_WIDTH: u32 = 6;
 const PLAN_WIDTH: u32 = 2;
 
 fn font(px: u32) -> FontDesc<'static> {
@@ -108,8 +108,8 @@ fn path_panel<DB: DrawingBackend>(
     chart
         .draw_series(DashedLineSeries::new(
             track.planned_enu_m.iter().map(|p| (p[a], p[b])),
+            8,
             10,
-            6,
             PLAN_COLOUR.stroke_width(PLAN_WIDTH),
         ))
         .map_err(draw_error)?
