@@ -4,6 +4,7 @@
 //! - [`client`]: the vehicle client, one task that owns the link, and the async protocols on it
 //!   (commands, parameters, trajectory upload, telemetry subscriptions).
 //! - [`cli`]: the `cyb` command line on top of the client.
+//! - [`plot`]: figures of flight logs (`cyb log plot`).
 //!
 //! - [`tui`]: the terminal ground station, a pure state and view around the client.
 //! - [`recorder`]: flight logs of a live link; [`replay`]: a log fed back into the TUI.
@@ -12,6 +13,7 @@ pub mod cli;
 pub mod client;
 pub mod link;
 pub mod param_text;
+pub mod plot;
 pub mod recorder;
 pub mod replay;
 pub mod tui;

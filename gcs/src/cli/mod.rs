@@ -9,6 +9,7 @@ pub mod error;
 mod log_cmd;
 mod output;
 mod params_cmd;
+mod plot_cmd;
 mod record_cmd;
 mod replay_cmd;
 mod replay_tui;
@@ -125,7 +126,7 @@ pub enum Command {
     /// Play a flight log in the TUI (pause, seek, speed), or with --to send its MAVLink frames
     /// again, with their original timing, to any ground station.
     Replay(replay_cmd::ReplayArgs),
-    /// Flight logs: what one holds, its summary, recovering one cut short.
+    /// Flight logs: what one holds, its summary, recovering one cut short, its figures.
     #[command(subcommand)]
     Log(log_cmd::LogCommand),
     /// The terminal ground station on --link (press ? for the keys).
