@@ -4,8 +4,8 @@
 //! The messages are a function of the log and the position only, never of how the position was
 //! reached: frames go out in log order; the link figures are published as the client publishes
 //! them (when the target or its heartbeat changes, and at a frame [`LINK_PUBLISH`] after the last
-//! publication), the rate window closes every second of log time, and a tick goes out every
-//! [`TICK`] of log time. So playing a log through in steps of 50 ms, or seeking straight to its
+//! publication), the rate window closes every second of log time, a tick goes out every
+//! [`TICK`] of log time, and a planned path (an upload the vehicle accepted) once its time comes. So playing a log through in steps of 50 ms, or seeking straight to its
 //! end, leaves the same state. Seeking back starts over: the caller makes a fresh `App`
 //! ([`Playback::take_restart`]) and the frames up to the new position are fed again at once.
 
@@ -35,6 +35,8 @@ pub struct Playback {
     paused: bool,
     /// The next frame to feed.
     cursor: usize,
+    /// The next plan to feed.
+    plan_cursor: usize,
     link: LinkState,
     counter: LinkCounter,
     /// Where the open second of the rate window began.
@@ -75,6 +77,7 @@ impl Playback {
             speed,
             paused: false,
             cursor: 0,
+            plan_cursor: 0,
             link: LinkState::default(),
             counter: LinkCounter::default(),
             second_start: Duration::ZERO,
@@ -172,6 +175,7 @@ impl Playback {
 
     fn rewind(&mut self) {
         self.cursor = 0;
+        self.plan_cursor = 0;
         self.link = LinkState {
             target: self.target,
             counting_since: self.target.map(|_| self.base),
@@ -209,8 +213,14 @@ impl Playback {
         self.cursor - start
     }
 
-    /// The ticks and rate-window closes due up to `offset`, each at its own log time.
+    /// The plans, ticks and rate-window closes due up to `offset`, each at its own log time.
     fn clock_until(&mut self, offset: Duration, sink: &mut impl FnMut(Msg)) {
+        while let Some((at, plan)) = self.timeline.plans.get(self.plan_cursor)
+            && *at <= offset
+        {
+            sink(Msg::Plan(plan.clone()));
+            self.plan_cursor += 1;
+        }
         loop {
             let second_due = self.second_start + SECOND;
             let next = self.next_tick.min(second_due);
@@ -235,7 +245,7 @@ mod tests {
     use crate::tui::fixture::{heartbeat, position, statustext};
     use crate::tui::{App, update};
     use cyb_core::supervisor::FlightMode;
-    use cyb_flightlog::{LogContents, LoggedFrame};
+    use cyb_flightlog::{LogContents, LoggedFrame, LoggedPlan};
     use cyb_protocol::MavMessage;
     use cyb_protocol::dialect::{CYB_CONTROLLER_STATUS_DATA, MavSeverity};
     use cyb_protocol::framing::Encoder;
@@ -281,7 +291,12 @@ mod tests {
                 );
             }
         }
-        LogContents { frames, ..Default::default() }
+        // An upload accepted at 2 s: a path 2 m east and 1 m up, world ENU.
+        let plans = vec![LoggedPlan {
+            log_time_ns: t0_ns + 2_000_000_000,
+            points_enu_m: vec![[0.0, 0.0, 1.0], [2.0, 0.0, 1.0]],
+        }];
+        LogContents { frames, plans, ..Default::default() }
     }
 
     fn playback() -> Playback {
@@ -297,7 +312,10 @@ mod tests {
 
     /// What the screen shows of a flight, for comparing two ways of getting there.
     fn state(app: &App) -> String {
-        format!("{:?}", (&app.flight, &app.history, &app.vehicle, &app.link, app.log.lines(), app.now))
+        format!(
+            "{:?}",
+            (&app.flight, &app.history, &app.vehicle, &app.link, app.log.lines(), &app.plan_ned_m, app.now)
+        )
     }
 
     /// Feeds an `App` the way the replay loop does, a fresh one after a seek back.
@@ -455,5 +473,20 @@ mod tests {
         };
         assert_eq!(heard(Some(Target { system: 1, component: 1 })), (Some(2500.0), 3));
         assert_eq!(heard(None), (None, 2), "without it, the vehicle is known from its heartbeat on");
+    }
+
+    #[test]
+    fn the_logged_plan_is_drawn_from_its_time_on() {
+        let mut pb = playback();
+        let mut app = fresh(&pb);
+        pb.seek_to(Duration::from_millis(1990));
+        feed(&mut pb, &mut app);
+        assert!(app.plan_ned_m.is_empty(), "not uploaded yet at 1.99 s");
+        pb.seek_to(Duration::from_secs(2));
+        feed(&mut pb, &mut app);
+        assert_eq!(app.plan_ned_m, [[0.0, 0.0, -1.0], [0.0, 2.0, -1.0]], "ENU to local NED");
+        pb.seek_to(Duration::from_secs(1));
+        feed(&mut pb, &mut app);
+        assert!(app.plan_ned_m.is_empty(), "a seek back to before the upload forgets it");
     }
 }

@@ -1,4 +1,5 @@
-//! [`Timeline`]: a log's MAVLink frames decoded once, with their offsets from the first frame.
+//! [`Timeline`]: a log's MAVLink frames decoded once, and its planned paths, with their offsets
+//! from the first frame.
 
 use crate::client::Incoming;
 use cyb_flightlog::LogContents;
@@ -39,6 +40,9 @@ pub struct Timeline {
     pub frames: Vec<TimedFrame>,
     /// Logged frames that did not decode as our dialect (left out, counted).
     pub undecoded: usize,
+    /// The planned paths of the log's `/plan` channel (accepted uploads), in log order, with
+    /// their offsets: local NED [m], as the TUI draws a plan.
+    pub plans: Vec<(Duration, Vec<[f32; 3]>)>,
     /// From the first frame to the last.
     pub duration: Duration,
 }
@@ -69,6 +73,16 @@ impl Timeline {
             out.undecoded += usize::from(!decoded);
         }
         out.duration = latest;
+        out.plans = log
+            .plans
+            .iter()
+            .map(|p| {
+                let offset = Duration::from_nanos(p.log_time_ns.saturating_sub(first_ns));
+                let ned = p.points_enu_m.iter().map(|&[e, n, u]| [n as f32, e as f32, -u as f32]).collect();
+                (offset, ned)
+            })
+            .collect();
+        out.plans.sort_by_key(|(offset, _)| *offset);
         out
     }
 
