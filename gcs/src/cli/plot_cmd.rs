@@ -55,7 +55,7 @@ pub fn run(out: &Output, files: &[PathBuf], output: &Path, envelope: bool) -> Cl
         }
         let mut points = Vec::new();
         let mut tracks = Vec::new();
-        for (i, f) in files.iter().enumerate() {
+        for f in files {
             let t = track_of(f)?;
             let rms = t
                 .error_stats()
@@ -66,20 +66,29 @@ pub fn run(out: &Output, files: &[PathBuf], output: &Path, envelope: bool) -> Cl
                     ))
                 })?
                 .rms;
-            let c = envelope_figure::colour(i);
             points.push(EnvelopePoint {
                 label: stem(f),
+                group: String::new(),
                 mean_speed_mps: t.mean_speed_mps(),
                 rms_error_m: rms,
-                colour_rgb: [c.0, c.1, c.2],
+                colour_rgb: [0; 3],
             });
             tracks.push(track_json(f, &t));
+        }
+        let labels: Vec<String> = points.iter().map(|p| p.label.clone()).collect();
+        for (p, g) in points.iter_mut().zip(envelope_figure::groups(&labels)) {
+            p.group = g;
+        }
+        let colours = envelope_figure::colours(&points);
+        for (p, c) in points.iter_mut().zip(colours) {
+            p.colour_rgb = [c.0, c.1, c.2];
         }
         let title =
             format!("Operating envelope: {} log{}", points.len(), if points.len() == 1 { "" } else { "s" });
         let fig = envelope_figure::write(output, &points, &title).map_err(figure_err)?;
         for (t, p) in tracks.iter_mut().zip(&points) {
             t["label"] = json!(p.label);
+            t["group"] = json!(p.group);
             t["colour_rgb"] = json!(p.colour_rgb);
         }
         (fig, tracks)

@@ -1,6 +1,10 @@
 //! The paper's Fig. 5a over several logs: each log's average executed speed while the trajectory
-//! was active [m/s] against its RMS tracking error (cm below 1 m, else m), one marker per log
-//! in its own colour, the legend naming each by the log's file stem with its two values.
+//! was active [m/s] against its RMS tracking error (cm below 1 m, else m), one marker per log.
+//!
+//! As in the paper, connected markers are the same geometry: logs whose file stems share all
+//! but their last `_` part (`circle_slow`, `circle_mid`, `circle_timeopt`) form a group
+//! ([`groups`]), drawn in one colour and joined in order of speed. The legend has one line per
+//! group, naming each member by that last part with its two values.
 
 use super::fonts::FAMILY;
 use super::ranges::{extent, padded};
@@ -32,6 +36,8 @@ const MARKER_PX: i32 = 8;
 pub struct EnvelopePoint {
     /// The label (the file stem).
     pub label: String,
+    /// Its group ([`groups`]): the geometry it shares with other logs, or its own label.
+    pub group: String,
     /// Mean speed of the estimate while active [m/s].
     pub mean_speed_mps: f64,
     /// RMS tracking error while active [m].
@@ -44,9 +50,40 @@ fn font(px: u32) -> FontDesc<'static> {
     (FAMILY, px).into_font()
 }
 
-/// The colour of the `i`-th log.
+/// The colour of the `i`-th group.
 pub fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
+}
+
+/// The group of each label (module docs): the label up to its last `_` when another label has
+/// the same, else the label itself.
+pub fn groups(labels: &[String]) -> Vec<String> {
+    let prefix = |l: &str| l.rsplit_once('_').map(|(head, _)| head.to_string());
+    labels
+        .iter()
+        .map(|l| match prefix(l) {
+            Some(p) if labels.iter().filter(|m| prefix(m).as_deref() == Some(p.as_str())).count() > 1 => p,
+            _ => l.clone(),
+        })
+        .collect()
+}
+
+/// The groups of `points` in the order they first appear, each with its members' indices.
+fn members(points: &[EnvelopePoint]) -> Vec<(&str, Vec<usize>)> {
+    let mut out: Vec<(&str, Vec<usize>)> = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        match out.iter_mut().find(|(g, _)| *g == p.group) {
+            Some((_, m)) => m.push(i),
+            None => out.push((&p.group, vec![i])),
+        }
+    }
+    out
+}
+
+/// The colour of each point: its group's, groups numbered as they first appear.
+pub fn colours(points: &[EnvelopePoint]) -> Vec<RGBColor> {
+    let groups = members(points);
+    points.iter().map(|p| colour(groups.iter().position(|(g, _)| *g == p.group).unwrap_or(0))).collect()
 }
 
 /// The error axis' unit: centimetres when every RMS is under a metre, else metres (the factor
@@ -91,18 +128,29 @@ pub fn draw<DB: DrawingBackend>(
         .light_line_style(WHITE)
         .draw()
         .map_err(draw_error)?;
-    // One series per log, so the legend names each marker's colour (labels beside markers
-    // overwrite each other where logs lie close, as the same geometry's speeds do).
-    for (i, p) in points.iter().enumerate() {
-        let c = colour(i);
+    // One series per group, so the legend names each colour (labels beside markers overwrite
+    // each other where logs lie close, as the same geometry's speeds do).
+    for (gi, (group, mut m)) in members(points).into_iter().enumerate() {
+        let c = colour(gi);
+        m.sort_by(|&a, &b| points[a].mean_speed_mps.total_cmp(&points[b].mean_speed_mps));
+        let at = |i: &usize| (points[*i].mean_speed_mps, points[*i].rms_error_m * scale);
+        chart.draw_series(LineSeries::new(m.iter().map(at), c.stroke_width(2))).map_err(draw_error)?;
+        let text = if m.len() == 1 {
+            let p = &points[m[0]];
+            format!("{group}: {:.2} m/s, {:.2} {unit}", p.mean_speed_mps, p.rms_error_m * scale)
+        } else {
+            let part = |i: &usize| {
+                let p = &points[*i];
+                let name =
+                    p.label.strip_prefix(group).map_or(p.label.as_str(), |s| s.trim_start_matches('_'));
+                format!("{name} {:.1} m/s {:.2} {unit}", p.mean_speed_mps, p.rms_error_m * scale)
+            };
+            format!("{group}: {}", m.iter().map(part).collect::<Vec<_>>().join(" · "))
+        };
         chart
-            .draw_series(std::iter::once(Circle::new(
-                (p.mean_speed_mps, p.rms_error_m * scale),
-                MARKER_PX,
-                c.filled(),
-            )))
+            .draw_series(m.iter().map(|i| Circle::new(at(i), MARKER_PX, c.filled())))
             .map_err(draw_error)?
-            .label(format!("{}: {:.2} m/s, {:.2} {unit}", p.label, p.mean_speed_mps, p.rms_error_m * scale))
+            .label(text)
             .legend(move |(x, y)| Circle::new((x + 8, y), MARKER_PX - 2, c.filled()));
     }
     chart
@@ -110,7 +158,7 @@ pub fn draw<DB: DrawingBackend>(
         .position(SeriesLabelPosition::UpperLeft)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .label_font(font(18))
+        .label_font(font(16))
         .draw()
         .map_err(draw_error)?;
     Ok(Figure { width_px, height_px, panels: vec![Panel::of("envelope", &chart)] })
@@ -122,7 +170,13 @@ mod tests {
     use crate::plot::draw_bitmap;
 
     fn point(label: &str, v: f64, e: f64) -> EnvelopePoint {
-        EnvelopePoint { label: label.into(), mean_speed_mps: v, rms_error_m: e, colour_rgb: [0; 3] }
+        EnvelopePoint {
+            label: label.into(),
+            group: label.into(),
+            mean_speed_mps: v,
+            rms_error_m: e,
+            colour_rgb: [0; 3],
+        }
     }
 
     #[test]
@@ -145,5 +199,20 @@ mod tests {
             assert_eq!(&rgb[at..at + 3], &[c.0, c.1, c.2], "{} at ({x}, {y})", q.label);
         }
         assert_eq!(error_unit(&[point("wild", 9.0, 1.5)]), (1.0, "m"));
+    }
+
+    #[test]
+    fn logs_of_one_geometry_are_one_group() {
+        let labels: Vec<String> =
+            ["circle_slow", "circle_mid", "splits_mid", "hover", "a_b_c", "a_b_d"].map(String::from).into();
+        assert_eq!(groups(&labels), ["circle", "circle", "splits_mid", "hover", "a_b", "a_b"]);
+        let mut points: Vec<_> = labels.iter().map(|l| point(l, 1.0, 0.1)).collect();
+        for (p, g) in points.iter_mut().zip(groups(&labels)) {
+            p.group = g;
+        }
+        let c = colours(&points);
+        assert_eq!(c[0], c[1]);
+        assert_eq!(c[4], c[5]);
+        assert_eq!([c[0], c[2], c[3], c[4]], [colour(0), colour(1), colour(2), colour(3)]);
     }
 }
