@@ -4,13 +4,9 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
 
-fn sitl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cyb-sitl")).args(args).output().expect("cyb-sitl runs")
-}
+use common::{root, sitl};
 
 /// A mission file in a scratch folder, deleted when dropped.
 struct Scratch(PathBuf);

@@ -12,13 +12,9 @@ use std::process::{Command, Output};
 
 const MISSION: &str = "missions/data/indoor_circle_mid.toml";
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
 
-fn sitl(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cyb-sitl")).args(args).output().expect("cyb-sitl runs")
-}
+use common::{root, sitl};
 
 /// A scratch folder of this test process, removed when dropped.
 struct Scratch(PathBuf);

@@ -8,7 +8,7 @@
 
 use super::fonts::FAMILY;
 use super::ranges::{extent, padded};
-use super::{Figure, Panel, PlotError, draw_error, save};
+use super::{Figure, Panel, PlotError, draw_error, draw_legend, save};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
@@ -153,14 +153,7 @@ pub fn draw<DB: DrawingBackend>(
             .label(text)
             .legend(move |(x, y)| Circle::new((x + 8, y), MARKER_PX - 2, c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(font(16))
-        .draw()
-        .map_err(draw_error)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(Figure { width_px, height_px, panels: vec![Panel::of("envelope", &chart)] })
 }
 

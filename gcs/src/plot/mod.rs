@@ -79,6 +79,21 @@ pub fn draw_error<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>
     PlotError::Draw(e.to_string())
 }
 
+/// Draws the series' legend of `chart` at `position`: white, framed, the figures' font at 16 px.
+pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<(), PlotError> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((fonts::FAMILY, 16).into_font())
+        .draw()
+        .map_err(draw_error)
+}
+
 /// One panel of a figure: its plotting area [px, from the image's top left, end exclusive] and
 /// its axes' ranges [the axes' units].
 #[derive(Clone, Debug, PartialEq, Serialize)]

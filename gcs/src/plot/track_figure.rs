@@ -6,7 +6,9 @@
 use super::colour_map::ColourMap;
 use super::fonts::FAMILY;
 use super::ranges::{equal_aspect, extent, padded};
-use super::{ERROR_COLOUR, Figure, MEAN_COLOUR, PLAN_COLOUR, Panel, PlotError, draw_error, save};
+use super::{
+    ERROR_COLOUR, Figure, MEAN_COLOUR, PLAN_COLOUR, Panel, PlotError, draw_error, draw_legend, save,
+};
 use cyb_flightlog::FlightTrack;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -116,14 +118,7 @@ fn path_panel<DB: DrawingBackend>(
         .label("planned")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], PLAN_COLOUR.stroke_width(PLAN_WIDTH)));
     if legend {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(font(16))
-            .draw()
-            .map_err(draw_error)?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
     Ok(Panel::of(name, &chart))
 }
@@ -205,14 +200,7 @@ fn error_panel<DB: DrawingBackend>(
             .label(format!("mean {:.3} m (RMS {:.3} m, {} samples)", s.mean, s.rms, s.samples))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], MEAN_COLOUR.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(font(16))
-        .draw()
-        .map_err(draw_error)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     Ok(Panel::of("error", &chart))
 }
 
