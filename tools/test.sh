@@ -62,7 +62,7 @@ dialects=$("$venv/bin/python" -c 'import os, pymavlink; print(os.path.dirname(py
 "$venv/bin/python" -m pymavlink.tools.mavgen --lang=Python3 --wire-protocol=2.0 \
     --output="$dialects/cybflight.py" protocol/mavlink/cybflight.xml >/dev/null
 command -v tmux >/dev/null 2>&1 || apt_install tmux   # the TUI's end-to-end test drives it
-cargo build --quiet --release -p cyb-sitl -p cyb-params -p cyb-gcs -p cyb-tools --features cyb-params/std
+cargo build --quiet --release -p cyb-sitl -p cyb-params -p cyb-gcs -p cyb-tools --features cyb-params/std,cyb-gcs/rerun
 (cd tools/interop && "../../$venv/bin/python" -m pytest -q -s -p no:cacheprovider)
 
 step "ground station link benchmark (release): parameter download and 60-segment upload, against pymavlink"

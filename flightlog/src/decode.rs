@@ -73,7 +73,8 @@ fn level(severity: MavSeverity) -> log::Level {
     }
 }
 
-fn status_text(m: &STATUSTEXT_DATA) -> String {
+/// A STATUSTEXT's text (up to its first NUL).
+pub fn status_text(m: &STATUSTEXT_DATA) -> String {
     let bytes: &[u8] = m.text.as_ref();
     let end = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
     String::from_utf8_lossy(&bytes[..end]).into_owned()

@@ -36,7 +36,7 @@ pub mod writer;
 
 pub use clock::LogClock;
 pub use error::LogError;
-pub use read::{LogContents, LoggedFrame, read, read_file};
+pub use read::{LogContents, LoggedFrame, LoggedPlan, read, read_file};
 pub use recover::{Recovered, recover};
 pub use summary::{FlightSummary, Stats};
 pub use writer::{FLUSH_INTERVAL, FlightLogWriter};

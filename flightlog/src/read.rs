@@ -4,6 +4,7 @@
 
 use crate::error::LogError;
 use crate::topics;
+use foxglove::messages::PosesInFrame;
 use mcap::read::{ChunkFlattener, Options};
 use mcap::records::Record;
 use std::collections::BTreeMap;
@@ -16,6 +17,15 @@ pub struct LoggedFrame {
     pub log_time_ns: u64,
     /// The frame, byte for byte.
     pub raw: Vec<u8>,
+}
+
+/// A planned path of the log (a message on [`topics::PLAN`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoggedPlan {
+    /// When the upload was accepted [ns since the Unix epoch].
+    pub log_time_ns: u64,
+    /// Its points in `world` (ENU) [m], in order.
+    pub points_enu_m: Vec<[f64; 3]>,
 }
 
 /// A channel of the log.
@@ -34,6 +44,9 @@ pub struct ChannelInfo {
 pub struct LogContents {
     /// The raw frames, in file order (arrival order).
     pub frames: Vec<LoggedFrame>,
+    /// The planned paths, in file order; a message that does not decode as
+    /// `foxglove.PosesInFrame` is counted in its channel but left out here.
+    pub plans: Vec<LoggedPlan>,
     /// Every channel by topic.
     pub channels: BTreeMap<String, ChannelInfo>,
     /// Metadata records: name → values.
@@ -82,6 +95,12 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<LogContents, LogError> {
                 }
                 if topic == topics::MAVLINK {
                     out.frames.push(LoggedFrame { log_time_ns: header.log_time, raw: data.into_owned() });
+                } else if topic == topics::PLAN
+                    && let Ok(p) = <PosesInFrame as foxglove::Decode>::decode(data.as_ref())
+                {
+                    let points_enu_m =
+                        p.poses.iter().filter_map(|pose| pose.position).map(|v| [v.x, v.y, v.z]).collect();
+                    out.plans.push(LoggedPlan { log_time_ns: header.log_time, points_enu_m });
                 }
             }
             Record::Metadata(m) => {

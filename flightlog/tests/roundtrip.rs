@@ -78,6 +78,9 @@ fn every_frame_reads_back_byte_for_byte_beside_the_decoded_channels() {
     assert_eq!(c["/tf"].schema, "foxglove.FrameTransform");
     assert_eq!(c["/log"].schema, "foxglove.Log");
     assert_eq!(c["/plan"].schema, "foxglove.PosesInFrame");
+    // The plan reads back in world ENU: NED (1, 0, −1) is east 0, north 1, up 1.
+    assert_eq!(log.plans.len(), 1);
+    assert_eq!(log.plans[0].points_enu_m, [[0.0, 0.0, 1.0], [0.0, 1.0, 1.0]]);
     assert_eq!(
         (c["/controller"].schema.as_str(), c["/controller"].message_encoding.as_str()),
         ("CYB_CONTROLLER_STATUS", "json")

@@ -1,4 +1,5 @@
-//! `cyb log info|recover FILE`: what a flight log holds, and a log cut short rewritten whole.
+//! `cyb log info|summary|recover|rerun FILE`: what a flight log holds, its summary, a log cut short
+//! rewritten whole, and the flight in the Rerun viewer.
 
 use super::error::{CliError, CliResult};
 use super::output::Output;
@@ -31,6 +32,21 @@ pub enum LogCommand {
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
     },
+    /// The flight in Rerun: the planned, reference and executed paths in 3-D (ENU, Z up), the
+    /// vehicle's pose over time, and time series (tracking error, solve time, iterations, speed,
+    /// motor commands) on the log's time. To a viewer (started from PATH, or the one at
+    /// --connect), or to an .rrd file with --save. Needs a cyb built with the `rerun` feature.
+    Rerun {
+        /// The log.
+        file: PathBuf,
+        /// Write the recording to this .rrd file instead of a viewer.
+        #[arg(long, value_name = "OUT.rrd", conflicts_with = "connect")]
+        save: Option<PathBuf>,
+        /// Send it to the viewer at this gRPC URL (e.g. rerun+http://127.0.0.1:9876/proxy)
+        /// instead of starting one.
+        #[arg(long, value_name = "URL")]
+        connect: Option<String>,
+    },
 }
 
 /// `cyb log …`.
@@ -39,7 +55,56 @@ pub fn run(out: &Output, c: &LogCommand) -> CliResult {
         LogCommand::Info { file } => info(out, file),
         LogCommand::Summary { file } => summary(out, file),
         LogCommand::Recover { file, output } => recover_cmd(out, file, output.as_deref()),
+        LogCommand::Rerun { file, save, connect } => {
+            rerun_cmd(out, file, save.as_deref(), connect.as_deref())
+        }
     }
+}
+
+#[cfg(not(feature = "rerun"))]
+fn rerun_cmd(_out: &Output, _file: &Path, _save: Option<&Path>, _connect: Option<&str>) -> CliResult {
+    Err(CliError::input(crate::rerun::missing_feature("cyb log rerun")))
+}
+
+#[cfg(feature = "rerun")]
+fn rerun_cmd(out: &Output, file: &Path, save: Option<&Path>, connect: Option<&str>) -> CliResult {
+    use crate::rerun::export::{Target, export};
+    let target = match (save, connect) {
+        (Some(p), _) => Target::Save(p.to_path_buf()),
+        (None, Some(url)) => Target::Connect(url.to_string()),
+        (None, None) => Target::Spawn,
+    };
+    // On a thread of its own: the SDK's blocking flush must not run inside the async runtime.
+    let t = target.clone();
+    let r = std::thread::scope(|s| s.spawn(|| export(file, &t)).join())
+        .map_err(|_| CliError::input(format!("{}: the Rerun export stopped unexpectedly", file.display())))?;
+    let e = r.map_err(CliError::input)?;
+    let bytes = save.and_then(|p| std::fs::metadata(p).ok()).map(|m| m.len());
+    if out.json {
+        out.json_value(&json!({
+            "ok": true, "file": file.display().to_string(),
+            "saved": save.map(|p| p.display().to_string()), "bytes": bytes,
+            "connect": connect, "frames": e.frames, "messages": e.messages, "poses": e.poses,
+            "plans": e.plans, "truncated": e.truncated,
+        }));
+        return Ok(());
+    }
+    if let Some(t) = &e.truncated {
+        out.warn(format!("reading stopped early: {t}"));
+    }
+    let to = match &target {
+        Target::Save(p) => format!("{} ({} bytes)", p.display(), bytes.unwrap_or(0)),
+        Target::Connect(url) => url.clone(),
+        Target::Spawn => "the Rerun viewer".into(),
+    };
+    out.note(format!(
+        "{}: {} messages ({} poses, {} plans) to {to}",
+        file.display(),
+        e.messages,
+        e.poses,
+        e.plans
+    ));
+    Ok(())
 }
 
 fn with_suffix(path: &Path, suffix: &str) -> PathBuf {

@@ -148,6 +148,11 @@ pub struct TuiArgs {
     /// Record a flight log from the start (MCAP; `r` starts and stops one while it runs).
     #[arg(long, value_name = "FILE.mcap")]
     pub record: Option<PathBuf>,
+    /// Stream the telemetry to a Rerun viewer at URL (gRPC; by default the viewer's own address,
+    /// rerun+http://127.0.0.1:9876/proxy). Needs a cyb built with the `rerun` feature.
+    #[arg(long, value_name = "URL", num_args = 0..=1,
+          default_missing_value = crate::rerun::layout::DEFAULT_VIEWER_URL)]
+    pub rerun: Option<String>,
 }
 
 /// `cyb params …`

@@ -56,8 +56,9 @@ const TELEMETRY_QUEUE: usize = 8192;
 /// `cyb tui`: the TUI on `--link`.
 pub async fn tui(g: &Global, out: &Output, args: &TuiArgs) -> CliResult {
     let catalogue = catalogue(&args.mission_dirs)?;
+    let viewer = crate::rerun::live::Viewer::start(args.rerun.as_deref()).map_err(CliError::input)?;
     let client = session::connect(g, out).await?;
-    run(client, None, catalogue, args.record.clone()).await
+    run(client, None, catalogue, args.record.clone(), viewer).await
 }
 
 /// The trajectory files in `dirs` (or in [`DEFAULT_MISSIONS_DIR`] when none is given and it
@@ -85,6 +86,7 @@ fn catalogue(dirs: &[PathBuf]) -> CliResult<Vec<PathBuf>> {
 /// `cyb sim`: a SITL child on a free port, and the TUI on it.
 pub async fn sim(g: &Global, out: &Output, tui: &TuiArgs, args: &[String]) -> CliResult {
     let catalogue = catalogue(&tui.mission_dirs)?;
+    let viewer = crate::rerun::live::Viewer::start(tui.rerun.as_deref()).map_err(CliError::input)?;
     let mut child = SitlChild::start(args)?;
     let mut g = g.clone();
     g.link = child.link.clone();
@@ -96,7 +98,7 @@ pub async fn sim(g: &Global, out: &Output, tui: &TuiArgs, args: &[String]) -> Cl
             return Err(CliError::link(format!("{}; the SITL said: {why}", e.message)));
         }
     };
-    let r = run(client, Some(&mut child), catalogue, tui.record.clone()).await;
+    let r = run(client, Some(&mut child), catalogue, tui.record.clone(), viewer).await;
     child.stop();
     r
 }
@@ -125,6 +127,7 @@ async fn run(
     mut child: Option<&mut SitlChild>,
     catalogue: Vec<PathBuf>,
     record: Option<PathBuf>,
+    mut viewer: crate::rerun::live::Viewer,
 ) -> CliResult {
     use tokio::signal::unix::{SignalKind, signal};
     let signal_err = |e: std::io::Error| CliError::link(format!("cannot watch for signals: {e}"));
@@ -167,7 +170,10 @@ async fn run(
                     None => return Err(CliError::link("the terminal closed")),
                 },
                 m = sub.recv() => match m {
-                    Some(m) => Msg::Telemetry(m),
+                    Some(m) => {
+                        viewer.telemetry(&m);
+                        Msg::Telemetry(m)
+                    }
                     None => return Err(CliError::link(format!("the link closed: {}", client.link_state().closed.unwrap_or_default()))),
                 },
                 r = replies.recv() => match r {
@@ -177,6 +183,7 @@ async fn run(
                 _ = tick.tick() => {
                     // Drain what queued meanwhile, then draw once.
                     while let Some(m) = sub.try_recv() {
+                        viewer.telemetry(&m);
                         update(&mut app, Msg::Telemetry(m));
                     }
                     update(&mut app, Msg::TelemetryMissed(sub.missed()));
@@ -199,6 +206,9 @@ async fn run(
                 }
             };
             if let Msg::Upload { seq, state, plan } = &msg {
+                if let Some(p) = plan {
+                    viewer.plan(p);
+                }
                 recording.report(*seq, state, plan.as_ref());
             }
             let actions = update(&mut app, msg);
@@ -250,6 +260,9 @@ async fn run(
         eprintln!(
             "cyb: a recording stopped before the quit did not close in time: cyb log recover rewrites it"
         );
+    }
+    if let Some(outcome) = viewer.finish() {
+        eprintln!("cyb: {outcome}");
     }
     result
 }
