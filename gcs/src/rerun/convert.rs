@@ -57,7 +57,10 @@ fn colour([r, g, b]: [u8; 3]) -> Color {
 
 impl Converter {
     /// Logs what does not change: the world's axes (ENU, Z up) and the vehicle's box and arrows.
+    /// The SDK's own `log_time` (the time of the logging call) is turned off: ours, of the same
+    /// name, is the message's arrival.
     pub fn start(&mut self, rec: &RecordingStream) -> RecordingStreamResult<()> {
+        rec.set_log_time_enabled(false);
         rec.log_static(at::WORLD, &ViewCoordinates::RIGHT_HAND_Z_UP())?;
         rec.log_static(
             at::VEHICLE_BODY,
