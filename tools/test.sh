@@ -63,6 +63,10 @@ dialects=$("$venv/bin/python" -c 'import os, pymavlink; print(os.path.dirname(py
     --output="$dialects/cybflight.py" protocol/mavlink/cybflight.xml >/dev/null
 command -v tmux >/dev/null 2>&1 || apt_install tmux   # the TUI's end-to-end test drives it
 cargo build --quiet --release -p cyb-sitl -p cyb-params -p cyb-gcs -p cyb-tools --features cyb-params/std
+# The Rerun SDK, once (`cyb log rerun`, `cyb tui --rerun`; heavy, so a feature: docs/dependencies.md).
+# A build of its own, so its features do not spread to the SITL's and the tools' dependencies; the
+# `cyb` it makes replaces the one above, and every test after this uses it.
+cargo build --quiet --release -p cyb-gcs --features rerun
 (cd tools/interop && "../../$venv/bin/python" -m pytest -q -s -p no:cacheprovider)
 
 step "ground station link benchmark (release): parameter download and 60-segment upload, against pymavlink"
