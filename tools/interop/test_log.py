@@ -65,9 +65,9 @@ def wait_file(path, timeout=10.0):
     assert path.exists() and path.stat().st_size >= 1000, f"{path} was not written to"
 
 
-def test_a_split_s_flight_log_reads_in_independent_readers(link, tmp_path):
-    link, _ = link
-    log = tmp_path / "splits.mcap"
+def record_a_split_s(link, log):
+    """`cyb record` to `log` while `cyb` arms, takes off, uploads and flies the Split-S, and lands;
+    returns the recorder's standard output."""
     rec = record(link, log)
     try:
         wait_file(log)
@@ -80,6 +80,13 @@ def test_a_split_s_flight_log_reads_in_independent_readers(link, tmp_path):
         rec.send_signal(signal.SIGINT)
         out, err = rec.communicate(timeout=20)
     assert rec.returncode == 0, (out, err)
+    return out
+
+
+def test_a_split_s_flight_log_reads_in_independent_readers(link, tmp_path):
+    link, _ = link
+    log = tmp_path / "splits.mcap"
+    out = record_a_split_s(link, log)
     report = json.loads(out.strip().splitlines()[-1])
     assert report["frames"] > 5000 and report["missed"] == 0, report
 

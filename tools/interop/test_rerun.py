@@ -29,7 +29,7 @@ from rerun.experimental import RrdReader
 
 from cli import CYB, ROOT, cyb
 from conftest import free_tcp_port
-from test_log import SPLIT_S, link, record, wait_file  # noqa: F401 (`link` is the SITL fixture)
+from test_log import link, record_a_split_s  # noqa: F401 (`link` is the SITL fixture)
 from test_tui import SESSION, keys, open_and_filter, screen, tmux, wait_screen
 
 # The rerun-sdk's CLI, beside this Python.
@@ -107,18 +107,7 @@ def verify(rrd):
 def test_a_split_s_log_in_rerun_has_its_poses_paths_and_plots(link, tmp_path):
     link, _ = link
     log, rrd = tmp_path / "splits.mcap", tmp_path / "splits.rrd"
-    rec = record(link, log)
-    try:
-        wait_file(log)
-        cyb(link, "arm", check=0)
-        cyb(link, "takeoff", "1.0", "--wait", check=0)
-        cyb(link, "traj", "upload", str(SPLIT_S), "--frame", "relative", check=0)
-        cyb(link, "fly", "--wait", timeout=90, check=0)
-        cyb(link, "land", "--wait", timeout=60, check=0)
-    finally:
-        rec.send_signal(signal.SIGINT)
-        out, err = rec.communicate(timeout=20)
-    assert rec.returncode == 0, (out, err)
+    record_a_split_s(link, log)
 
     started = time.time()
     report = cyb(None, "log", "rerun", str(log), "--save", str(rrd), "--json", check=0).json()
