@@ -5,8 +5,9 @@
 //! reached: frames go out in log order; the link figures are published as the client publishes
 //! them (when the target or its heartbeat changes, and at a frame [`LINK_PUBLISH`] after the last
 //! publication), the rate window closes every second of log time, a tick goes out every
-//! [`TICK`] of log time, and a planned path (an upload the vehicle accepted) once its time comes. So playing a log through in steps of 50 ms, or seeking straight to its
-//! end, leaves the same state. Seeking back starts over: the caller makes a fresh `App`
+//! [`TICK`] of log time, and a planned path (an upload the vehicle accepted) once its time
+//! comes. So playing a log through in steps of 50 ms, or seeking straight to its end, leaves the
+//! same state. Seeking back starts over: the caller makes a fresh `App`
 //! ([`Playback::take_restart`]) and the frames up to the new position are fed again at once.
 
 use super::timeline::Timeline;

@@ -9,12 +9,20 @@
 //!   screen to stay responsive; the table gives its median and p99, and what share of the tick
 //!   budget that is.
 //!
-//! Medians over `--frames` draws (the machine is shared and noisy). Run it in release mode.
+//! - Seeking in a replay (`cyb replay FILE`): a 10-minute log at the vehicle's rate (300 frames/s,
+//!   a heartbeat a second) decoded once, then played from its start to its end into a fresh
+//!   state in one go, as a seek back to the end costs (the worst seek of that log).
+//!
+//! Medians over `--frames` draws and `--seeks` seeks (the machine is shared and noisy). Run it in
+//! release mode.
 
 use clap::Parser;
+use cyb_core::supervisor::FlightMode;
+use cyb_flightlog::{LogContents, LoggedFrame};
 use cyb_gcs::cli::trajectory_load::load_checked;
 use cyb_gcs::client::Incoming;
 use cyb_gcs::client::params::wire_type;
+use cyb_gcs::replay::{Playback, Timeline};
 use cyb_gcs::tui::model::ui::Page;
 use cyb_gcs::tui::{App, Msg, render, update};
 use cyb_params::ParamMeta;
@@ -22,9 +30,10 @@ use cyb_protocol::MavHeader;
 use cyb_protocol::MavMessage;
 use cyb_protocol::conventions::param_field;
 use cyb_protocol::dialect::{
-    ATTITUDE_QUATERNION_DATA, CYB_CONTROLLER_STATUS_DATA, ESC_STATUS_DATA, HIGHRES_IMU_DATA,
-    LOCAL_POSITION_NED_DATA, PARAM_VALUE_DATA, POSITION_TARGET_LOCAL_NED_DATA,
+    ATTITUDE_QUATERNION_DATA, CYB_CONTROLLER_STATUS_DATA, ESC_STATUS_DATA, HEARTBEAT_DATA, HIGHRES_IMU_DATA,
+    LOCAL_POSITION_NED_DATA, MavModeFlag, MavState, PARAM_VALUE_DATA, POSITION_TARGET_LOCAL_NED_DATA,
 };
+use cyb_protocol::framing::Encoder;
 use cyb_tools::{median, workspace_root};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -37,6 +46,9 @@ struct Args {
     /// Frames drawn per measurement.
     #[arg(long, default_value_t = 200)]
     frames: usize,
+    /// Seeks through the 10-minute log measured.
+    #[arg(long, default_value_t = 5)]
+    seeks: usize,
     /// Fail (exit 1) when the median frame with 10 minutes of history takes longer [ms].
     #[arg(long)]
     max_frame_ms: Option<f64>,
@@ -117,6 +129,28 @@ fn with_table_and_trajectory(app: &mut App) -> Result<(), String> {
     Ok(())
 }
 
+/// A 10-minute log as a recorder writes it: [`message`]'s mix at 300 frames/s, and a heartbeat of
+/// a vehicle flying a trajectory every second.
+fn ten_minute_log() -> LogContents {
+    let mut enc = Encoder::new(1, 1);
+    let heartbeat = MavMessage::HEARTBEAT(HEARTBEAT_DATA {
+        custom_mode: FlightMode::Trajectory as u32,
+        base_mode: MavModeFlag::MAV_MODE_FLAG_SAFETY_ARMED | MavModeFlag::MAV_MODE_FLAG_CUSTOM_MODE_ENABLED,
+        system_status: MavState::MAV_STATE_ACTIVE,
+        ..Default::default()
+    });
+    let t0_ns = 1_700_000_000_000_000_000u64;
+    let mut frames = Vec::new();
+    for i in 0..600 * 300u32 {
+        let log_time_ns = t0_ns + u64::from(i) * 1_000_000_000 / 300;
+        if i % 300 == 0 {
+            frames.push(LoggedFrame { log_time_ns, raw: enc.encode(&heartbeat).raw_bytes().to_vec() });
+        }
+        frames.push(LoggedFrame { log_time_ns, raw: enc.encode(&message(i)).raw_bytes().to_vec() });
+    }
+    LogContents { frames, ..Default::default() }
+}
+
 fn main() -> ExitCode {
     let args = Args::parse();
     if cfg!(debug_assertions) {
@@ -169,6 +203,26 @@ fn main() -> ExitCode {
         update_us.push((t1 - t0).as_secs_f64() * 1e6 / 100.0);
         tick_ms.push(t0.elapsed().as_secs_f64() * 1e3);
     }
+    // A replay's worst seek in a 10-minute log: from the start to the end into a fresh state.
+    let log = ten_minute_log();
+    let mut decode_ms = Vec::new();
+    let mut seek_ms = Vec::new();
+    let mut fed = 0;
+    for _ in 0..args.seeks.max(1) {
+        let t0 = Instant::now();
+        let timeline = Timeline::of_log(&log);
+        decode_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+        let base = Instant::now();
+        let mut pb = Playback::new(timeline, "bench".into(), base, 1.0, Duration::ZERO, None);
+        let mut replayed = App::new(base);
+        update(&mut replayed, Msg::Replay(pb.status()));
+        let t0 = Instant::now();
+        pb.seek_to(Duration::from_secs(600));
+        fed = pb.feed(|m| {
+            update(&mut replayed, m);
+        });
+        seek_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
     println!("| measurement (200×60 cells, 10 min of history) | median | p99 | target |");
     println!("|---|---:|---:|---|");
     let mut frame = 0.0f64;
@@ -183,6 +237,17 @@ fn main() -> ExitCode {
         median(&tick_ms),
         p99(&tick_ms),
         100.0 * p99(&tick_ms) / 50.0
+    );
+    println!(
+        "| replay: decode a 10-minute log ({} frames) [ms] | {:.0} | {:.0} | once, at start |",
+        log.frames.len(),
+        median(&decode_ms),
+        p99(&decode_ms)
+    );
+    println!(
+        "| replay: seek from its start to its end ({fed} frames into a fresh state) [ms] | {:.0} | {:.0} | |",
+        median(&seek_ms),
+        p99(&seek_ms)
     );
     match args.max_frame_ms {
         Some(max) if frame > max => {
