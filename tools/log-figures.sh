@@ -8,20 +8,25 @@
 #
 #   tools/log-figures.sh OUTDIR      # about 25 s a flight in real time; the logs stay in OUTDIR
 set -euo pipefail
+[ $# -eq 1 ] || { echo "usage: tools/log-figures.sh OUTDIR" >&2; exit 2; }
+mkdir -p "$1"
+out=$(realpath "$1")
 cd "$(dirname "$0")/.."
-out=${1:?usage: tools/log-figures.sh OUTDIR}
-mkdir -p "$out"
-cargo build --quiet --release -p cyb-sitl -p cyb-gcs
+# As the README's first command builds them, so this does not replace its `cyb`.
+cargo build --quiet --release -p cyb-sitl -p cyb-gcs --features cyb-gcs/rerun
 cyb=target/release/cyb
 port=$((20000 + RANDOM % 20000))
 link="--link udpout:127.0.0.1:$port"
+
+# Whatever way this ends, no SITL or recorder is left running.
+trap 'kill $(jobs -p) 2>/dev/null || true' EXIT
 
 fly() { # MISSION LOG
     target/release/cyb-sitl run --link "udpin:127.0.0.1:$port" >"$out/sitl.txt" 2>&1 &
     local sitl=$!
     local ready=
     for _ in $(seq 1 60); do
-        if $cyb $link --json status 2>/dev/null | grep -q '"standby"'; then ready=1; break; fi
+        if $cyb $link --json status 2>/dev/null | grep '"standby"' >/dev/null; then ready=1; break; fi
         sleep 0.5
     done
     [ -n "$ready" ] || { kill $sitl; echo "the SITL did not become ready (see $out/sitl.txt)" >&2; exit 1; }

@@ -67,6 +67,8 @@ cargo build --quiet --release -p cyb-sitl -p cyb-params -p cyb-gcs -p cyb-tools 
 # A build of its own, so its features do not spread to the SITL's and the tools' dependencies; the
 # `cyb` it makes replaces the one above, and every test after this uses it.
 cargo build --quiet --release -p cyb-gcs --features rerun
+# Its unit tests (the converter, the path strip, the .rrd version the tests' reader is pinned to).
+cargo test --quiet --release -p cyb-gcs --features rerun --lib rerun::
 (cd tools/interop && "../../$venv/bin/python" -m pytest -q -s -p no:cacheprovider)
 
 step "ground station link benchmark (release): parameter download and 60-segment upload, against pymavlink"

@@ -13,7 +13,6 @@
 //! | `/plan` | protobuf | `foxglove.PosesInFrame` | an accepted upload ([`FlightLogWriter::plan`]) |
 //! | `/log` | protobuf | `foxglove.Log` | STATUSTEXT |
 //! | `/controller`, `/estimator`, `/motors/commands`, `/motors/rpm`, `/trajectory/progress`, `/params`, `/heartbeat` | json | `jsonschema`, one per message ([`json_schema`]) | CYB_CONTROLLER_STATUS, CYB_ESTIMATOR_STATUS, ACTUATOR_OUTPUT_STATUS, ESC_STATUS, CYB_TRAJECTORY_PROGRESS, PARAM_VALUE, HEARTBEAT |
-//!
 //! | `/truth/pose`, `/truth/tf`, `/truth/state` | protobuf, json | `foxglove.PoseInFrame`, `foxglove.FrameTransform` (`world` → `base_link_truth`), `cyb.TruthState` | a simulator's truth ([`truth`], SITL logs only) |
 //!
 //! Frames: `world` is ENU, `base_link` is FLU (Foxglove's and ROS's conventions); MAVLink's NED

@@ -155,7 +155,9 @@ impl FlightTrack {
                         let speed_mps = vel[0].hypot(vel[1]).hypot(vel[2]);
                         executed.push((f.log_time_ns, enu(pos), speed_mps));
                     }
-                    MavMessage::CYB_CONTROLLER_STATUS(c) if active => {
+                    // A non-finite error (none to report) is left out, as the summary's statistics
+                    // leave it out.
+                    MavMessage::CYB_CONTROLLER_STATUS(c) if active && c.tracking_error.is_finite() => {
                         errors.push((f.log_time_ns, f64::from(c.tracking_error)));
                     }
                     MavMessage::POSITION_TARGET_LOCAL_NED(r) if active => {

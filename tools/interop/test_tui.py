@@ -86,6 +86,17 @@ def replay_position(s):
     return float(m[1]), float(m[2]), m[3]
 
 
+def wait_replay(check, what, timeout=5.0):
+    """Until the status bar's replay position, length and speed pass `check`; returns them."""
+    deadline, s = time.time() + timeout, ""
+    while time.time() < deadline:
+        s = screen()
+        if check(*replay_position(s)):
+            return replay_position(s)
+        time.sleep(0.1)
+    raise AssertionError(f"{what}: the replay is at {replay_position(s)}:\n{s}")
+
+
 def replay_the_recording(log):
     """`cyb replay LOG` in the TUI (module docs)."""
     tmux("kill-session", "-t", SESSION, check=False)
@@ -105,13 +116,15 @@ def replay_the_recording(log):
     time.sleep(1.0)
     assert replay_position(screen())[0] == paused, "the clock stands while paused"
     keys("Right", "Right", "Right")
-    assert abs(replay_position(screen())[0] - (paused + 15)) < 0.11, "Right seeks 5 s ahead"
+    wait_replay(lambda p, _, __: abs(p - (paused + 15)) < 0.11, "Right seeks 5 s ahead")
     keys("Left", "Left")
-    assert abs(replay_position(screen())[0] - (paused + 5)) < 0.11, "Left seeks 5 s back"
+    wait_replay(lambda p, _, __: abs(p - (paused + 5)) < 0.11, "Left seeks 5 s back")
+    time.sleep(1.0)
+    assert abs(replay_position(screen())[0] - (paused + 5)) < 0.11, "still paused after the seeks"
 
     # To the end, fast: the weight changed in flight is in the table the log holds.
     keys("]", "]", "]", "]")
-    assert replay_position(screen())[2] == "64", "] doubles the speed, up to 64"
+    wait_replay(lambda _, __, speed: speed == "64", "] doubles the speed, up to 64")
     for _ in range(12):
         keys("S-Right")
     s = wait_screen("■ replay", 10, "the end of the log")
@@ -128,9 +141,9 @@ def replay_the_recording(log):
     s = wait_screen("this is a replay of a log", 5, "a says there is no vehicle")
     assert "Arm the motors?" not in s, s
     keys("0")
-    start, _, _ = replay_position(screen())
-    s = screen()
-    assert start < 0.5 and "⏸ replay" in s and "disarmed" in s.splitlines()[0], f"0 goes back to the start:\n{s}"
+    wait_replay(lambda p, _, __: p < 0.5, "0 goes back to the start")
+    s = wait_screen("⏸ replay", 5, "paused at the start, as at the end")
+    assert "disarmed" in s.splitlines()[0], f"the vehicle at the start of the log:\n{s}"
     keys("q")
     wait_screen("CYB-EXITED rc=0", 10, "the replay quits")
     assert "replay" not in screen().split("CYB-EXITED")[0], "the terminal was not restored"

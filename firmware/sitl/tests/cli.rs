@@ -1,8 +1,8 @@
 //! End to end: the real `cyb-sitl` binary, its JSON, and its errors on bad input.
 
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
+use std::process::Output;
 
 mod common;
 

@@ -8,7 +8,6 @@ use cyb_protocol::MavMessage;
 use cyb_protocol::framing::Receiver;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 const MISSION: &str = "missions/data/indoor_circle_mid.toml";
 

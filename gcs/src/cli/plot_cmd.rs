@@ -102,7 +102,7 @@ pub fn run(out: &Output, files: &[PathBuf], output: &Path, envelope: bool) -> Cl
         let t = track_of(file)?;
         let rms = t.error_stats().map_or("–".into(), |s| format!("{:.3} m", s.rms));
         let title = format!(
-            "{}: planned path {:.1} m, max {:.2} m/s, RMS tracking error {rms}",
+            "{}: path {:.1} m, max {:.2} m/s, RMS tracking error {rms}",
             file_name(file),
             t.planned_length_m(),
             t.max_speed_mps()

@@ -16,7 +16,7 @@ use std::path::Path;
 
 /// The image's size [px].
 pub const SIZE: (u32, u32) = (1100, 800);
-/// The markers' colours, one per log in turn (Tableau 10: distinct, none grey).
+/// The markers' colours, one per group in turn (Tableau 10: distinct, none grey).
 pub const PALETTE: [RGBColor; 9] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
@@ -42,7 +42,7 @@ pub struct EnvelopePoint {
     pub mean_speed_mps: f64,
     /// RMS tracking error while active [m].
     pub rms_error_m: f64,
-    /// The marker's colour, `[r, g, b]` (filled in when drawn).
+    /// The marker's colour, `[r, g, b]`: its group's ([`colours`], which [`draw`] uses too).
     pub colour_rgb: [u8; 3],
 }
 

@@ -9,7 +9,7 @@ use super::ranges::{equal_aspect, extent, padded};
 use super::{
     ERROR_COLOUR, Figure, MEAN_COLOUR, PLAN_COLOUR, Panel, PlotError, draw_error, draw_legend, save,
 };
-use cyb_flightlog::FlightTrack;
+use cyb_flightlog::{FlightTrack, PlanSource};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -115,7 +115,10 @@ fn path_panel<DB: DrawingBackend>(
             PLAN_COLOUR.stroke_width(PLAN_WIDTH),
         ))
         .map_err(draw_error)?
-        .label("planned")
+        .label(match track.plan_source {
+            PlanSource::Uploaded => "planned (the upload)",
+            PlanSource::Reference => "planned (the reference, as the vehicle reported it)",
+        })
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], PLAN_COLOUR.stroke_width(PLAN_WIDTH)));
     if legend {
         draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;

@@ -7,6 +7,11 @@ use ::rerun::{RecordingStream, RecordingStreamBuilder};
 use cyb_flightlog::read_file;
 use cyb_protocol::framing::Receiver;
 use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// The longest the export waits for the file or the viewer to take what was logged (a viewer
+/// that is not there must not hang `cyb`).
+pub const FLUSH_LIMIT: Duration = Duration::from_secs(30);
 
 /// Where the recording goes.
 #[derive(Clone, Debug)]
@@ -86,6 +91,7 @@ pub fn export(file: &Path, target: &Target) -> Result<Exported, String> {
     }
     c.finish(&rec, last).map_err(logging)?;
     out.poses = c.poses();
-    rec.flush_blocking().map_err(|e| format!("Rerun did not take the recording: {e}"))?;
+    rec.flush_with_timeout(FLUSH_LIMIT)
+        .map_err(|e| format!("Rerun did not take the recording within {} s: {e}", FLUSH_LIMIT.as_secs()))?;
     Ok(out)
 }

@@ -208,7 +208,9 @@ fn confirm_key(app: &mut App, c: Confirm, key: &KeyEvent) -> Vec<Action> {
 /// The keys of the whole screen.
 fn screen_key(app: &mut App, key: &KeyEvent) -> Vec<Action> {
     if is_ctrl(key, 'c') || is_char(key, 'q') {
-        if app.armed() {
+        // A replay's armed vehicle is the log's: quitting stops nothing (and a dialog would close
+        // by log time, in a blink at 64×).
+        if app.armed() && app.replay.is_none() {
             ask(app, Request::Quit);
             return Vec::new();
         }

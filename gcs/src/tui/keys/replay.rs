@@ -162,9 +162,9 @@ mod tests {
         app.ui.show(Panel::Tuning);
         assert_eq!(typed(&mut app, "g"), []);
         assert_eq!(app.tuning.download, Download::FromLog);
-        // Quitting works, and asks first while the logged vehicle is armed.
+        // Quitting does not ask, though the logged vehicle is armed: nothing flies.
         app.ui.show(Panel::Flight);
-        assert_eq!(typed(&mut app, "q"), []);
-        assert_eq!(typed(&mut app, "y"), [Action::Quit]);
+        assert!(app.armed());
+        assert_eq!(typed(&mut app, "q"), [Action::Quit]);
     }
 }
