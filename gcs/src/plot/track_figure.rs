@@ -116,8 +116,8 @@ fn path_panel<DB: DrawingBackend>(
         ))
         .map_err(draw_error)?
         .label(match track.plan_source {
-            PlanSource::Uploaded => "planned (the upload)",
-            PlanSource::Reference => "planned (the reference, as the vehicle reported it)",
+            PlanSource::Uploaded => "planned (uploaded)",
+            PlanSource::Reference => "planned (the reference flown)",
         })
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], PLAN_COLOUR.stroke_width(PLAN_WIDTH)));
     if legend {
