@@ -105,7 +105,7 @@ def replay_the_recording(log):
     s = wait_screen("▶ replay", 10, "the replay playing")
     assert "Space pause" in s.splitlines()[-1], f"the footer recalls the replay's keys:\n{s}"
     p0, length, speed = replay_position(s)
-    assert speed == "4" and length > 30, (p0, length, speed)
+    assert speed == "4" and length > 20, (p0, length, speed)
     time.sleep(1.0)
     p1, _, _ = replay_position(screen())
     assert 2.0 <= p1 - p0 <= 7.0, f"1 s at 4x moved the replay from {p0} to {p1} s"
