@@ -85,9 +85,4 @@ impl Timeline {
         out.plans.sort_by_key(|(offset, _)| *offset);
         out
     }
-
-    /// The index of the first frame at or after `offset` (the number of frames before it).
-    pub fn index_at(&self, offset: Duration) -> usize {
-        self.frames.partition_point(|f| f.offset < offset)
-    }
 }
