@@ -1,5 +1,5 @@
 //! The values of the enum parameters: the table's own choices ([`GeoGainSet`], [`LinkLossAction`],
-//! [`GateChoice`]) and the labels of the core's kind lists, in the core's order, so that the stored
+//! [`FenceAction`], [`GateChoice`]) and the labels of the core's kind lists, in the core's order, so that the stored
 //! integer is the index into `OuterKind::ALL`, `InnerKind::ALL` or `EstimatorKind::ALL`.
 
 use cyb_core::estimation::eskf::Gate;
@@ -28,6 +28,45 @@ labelled_enum! {
         Hold = "hold", "hover in place";
         /// Land where the link was lost.
         Land = "land", "land in place";
+    }
+}
+
+impl LinkLossAction {
+    /// The failsafe action it stands for.
+    pub fn action(self) -> cyb_core::supervisor::FailsafeAction {
+        use cyb_core::supervisor::FailsafeAction as A;
+        match self {
+            LinkLossAction::None => A::None,
+            LinkLossAction::Hold => A::Hold,
+            LinkLossAction::Land => A::Land,
+        }
+    }
+}
+
+labelled_enum! {
+    /// What to do when the vehicle leaves the geofence (`GF_ACTION`).
+    pub enum FenceAction {
+        /// No fence.
+        None = "none", "no fence: breaches are not checked";
+        /// Hover where it stops.
+        Hold = "hold", "brake and hover where the vehicle stops";
+        /// Land where it stops.
+        Land = "land", "brake and land where the vehicle stops";
+        /// Stop the motors.
+        Kill = "kill", "stop the motors (the vehicle falls)";
+    }
+}
+
+impl FenceAction {
+    /// The failsafe action it stands for.
+    pub fn action(self) -> cyb_core::supervisor::FailsafeAction {
+        use cyb_core::supervisor::FailsafeAction as A;
+        match self {
+            FenceAction::None => A::None,
+            FenceAction::Hold => A::Hold,
+            FenceAction::Land => A::Land,
+            FenceAction::Kill => A::Disarm,
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! Typed getters on [`ParamSnapshot`] that build the core's configuration structs. Fields the table
 //! does not hold keep the core's default; a getter whose core type has a validator returns its error.
 
-use crate::choices::{GateChoice, GeoGainSet, LinkLossAction};
+use crate::choices::{FenceAction, GateChoice, GeoGainSet, LinkLossAction};
 use crate::consistency::Conflict;
 use crate::snapshot::ParamSnapshot;
 use crate::table::ParamId as P;
@@ -15,7 +15,8 @@ use cyb_core::estimation::eskf::{
     AlignmentConfig, BaroConfig, GateConfig, HealthConfig, MagConfig, OdometryNoiseFloor, ProcessNoise,
 };
 use cyb_core::scheduler::{Selection, StackConfig};
-use cyb_core::supervisor::SupervisorConfig;
+use cyb_core::supervisor::failsafe::GeofenceBox;
+use cyb_core::supervisor::{FailsafeConfig, SupervisorConfig};
 use cyb_core::trajectory::feasibility::FeasibilityLimits;
 use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
 use nalgebra::Vector3;
@@ -216,7 +217,35 @@ impl ParamSnapshot {
         config.land_speed_mps = self.get(P::MisLandSpd);
         config.transfer_speed_mps = self.get(P::MisTransferSpd);
         config.start_tolerance_m = self.get(P::MisStartTol);
+        config.arm_max_tilt_rad = self.get(P::ComArmTilt).to_radians();
         config
+    }
+
+    /// The failsafes' thresholds and actions (`FS_*`, `GF_*`; angles stored in degrees, the
+    /// battery charge in percent).
+    pub fn failsafe_config(&self) -> FailsafeConfig {
+        FailsafeConfig {
+            link_timeout_s: self.get(P::FsLinkTimeout),
+            link_action: self.link_loss_action().action(),
+            position_timeout_s: self.get(P::FsPosTimeout),
+            reject_timeout_s: self.get(P::FsEkfRejTime),
+            diverged_std_m: self.get(P::FsEkfPosStd),
+            outer_fault_limit: self.get(P::FsOuterFaults) as u32,
+            fence: GeofenceBox {
+                action: self.choice(P::GfAction, &FenceAction::ALL, FenceAction::Land).action(),
+                east_m: (self.get(P::GfEastMin), self.get(P::GfEastMax)),
+                north_m: (self.get(P::GfNorthMin), self.get(P::GfNorthMax)),
+                ceiling_m: self.get(P::GfAltMax),
+            },
+            esc_timeout_s: self.get(P::FsEscTimeout),
+            battery_low_cell_v: self.get(P::FsBatCellV),
+            battery_low_fraction: self.get(P::FsBatPct) / 100.0,
+            battery_low_time_s: self.get(P::FsBatTime),
+            flip_tilt_rad: self.get(P::FsFlipTilt).to_radians(),
+            flip_time_s: self.get(P::FsFlipTime),
+            crash_accel_mps2: self.get(P::FsCrashAcc),
+            descent_speed_mps: self.get(P::FsDescentSpd),
+        }
     }
 
     /// The stack configuration: loop rates, estimate timeout, supervisor, geometric gains, the MPC
@@ -239,6 +268,7 @@ impl ParamSnapshot {
         config.inner_rate_hz = self.get(P::LoopInnerHz);
         config.estimate_timeout_s = self.get(P::FsEstTimeout);
         config.supervisor = self.supervisor_config();
+        config.failsafe = self.failsafe_config();
         config.geometric_gains = self.configured_geometric_gains();
         config.inner.pid = self.pid_gains();
         config.inner.indi = self.indi_config().map_err(Conflict::Indi)?;

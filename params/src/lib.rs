@@ -59,7 +59,7 @@ mod refusal;
 mod snapshot;
 pub mod table;
 
-pub use choices::{GateChoice, GeoGainSet, LinkLossAction};
+pub use choices::{FenceAction, GateChoice, GeoGainSet, LinkLossAction};
 pub use consistency::Conflict;
 pub use meta::{Group, ParamMeta, ParamType};
 pub use param_table::ParamTable;

@@ -73,7 +73,9 @@ labelled_enum! {
         /// `EKF_*`.
         Eskf = "ESKF estimator", "Error-state Kalman filter: process noise, gates, sensor models, health (`EskfConfig`). The filter takes its configuration when it is built, so every one needs a reboot.";
         /// `FS_*`.
-        Failsafe = "Failsafe", "What the stack does when its inputs go stale.";
+        Failsafe = "Failsafe", "What the vehicle does by itself when an input it flies on goes bad: the ground link, the position source, the estimator, the outer loop, the ESC telemetry, the battery, a flip or an impact (`FailsafeConfig`, docs/failsafes.md).";
+        /// `GF_*`.
+        Geofence = "Geofence", "A box in the local frame and a ceiling the vehicle must stay inside (`GeofenceBox`).";
         /// `LND_*`, `COM_*`.
         Supervisor = "Supervisor", "Landing detection and the automatic disarms (`SupervisorConfig`).";
         /// `MIS_*`.

@@ -11,7 +11,8 @@
 //! order loads).
 
 use crate::choices::{
-    ESTIMATOR_LABELS, GateChoice, GeoGainSet, INNER_LABELS, LinkLossAction, OUTER_LABELS, flag, kind_index,
+    ESTIMATOR_LABELS, FenceAction, GateChoice, GeoGainSet, INNER_LABELS, LinkLossAction, OUTER_LABELS, flag,
+    kind_index,
 };
 use crate::core_defaults::CoreDefaults;
 use crate::meta::ParamType::{Bool, Enum, Float, Int};
@@ -358,10 +359,70 @@ define_params! {
             "Oldest estimate the controllers may fly on; past it, while armed, the stack stops the motors.";
         FsLinkTimeout = "FS_LINK_TIMEOUT", Float, [0.5, 60.0], "s", reboot: false,
             default: 5.0,
-            "Silence on the ground link after which it counts as lost. Used by the link failsafe (not yet compiled in).";
+            "Ground-station silence (no HEARTBEAT) after which the link counts as lost, once a ground station was heard.";
         FsLinkAction = "FS_LINK_ACTION", Enum(&LinkLossAction::LABELS), [0.0, 2.0], "", reboot: false,
             default: LinkLossAction::Land.index() as f32,
-            "What to do once the ground link is lost. Used by the link failsafe (not yet compiled in).";
+            "What to do once the ground link is lost in flight; then disarmed on touchdown.";
+        FsPosTimeout = "FS_POS_TIMEOUT", Float, [0.05, 10.0], "s", reboot: false,
+            default: d.stack.failsafe.position_timeout_s,
+            "Age of the last fused position fix at which the position source counts as lost: the vehicle lands on the dead-reckoned estimate.";
+        FsEkfRejTime = "FS_EKF_REJ_TIME", Float, [0.05, 30.0], "s", reboot: false,
+            default: d.stack.failsafe.reject_timeout_s,
+            "How long every position fix may be refused by the innovation gate before the estimator counts as diverged: the vehicle lands.";
+        FsEkfPosStd = "FS_EKF_POS_STD", Float, [0.1, 100.0], "m", reboot: false,
+            default: d.stack.failsafe.diverged_std_m,
+            "Position σ past which the estimate counts as diverged: the vehicle descends level on attitude and vertical speed alone.";
+        FsOuterFaults = "FS_OUTER_FAULTS", Int, [0.0, 10000.0], "steps", reboot: false,
+            default: d.stack.failsafe.outer_fault_limit as f32,
+            "Failed outer-loop steps in a row after which the geometric controller takes over and the vehicle lands (0 = never).";
+        FsEscTimeout = "FS_ESC_TIMEOUT", Float, [0.01, 5.0], "s", reboot: false,
+            default: d.stack.failsafe.esc_timeout_s,
+            "Rotor-speed feedback silence after which the ESC telemetry counts as lost, once some was received: PID takes over from INDI and the vehicle lands.";
+        FsBatCellV = "FS_BAT_CELL_V", Float, [0.0, 4.2], "V", reboot: false,
+            default: d.stack.failsafe.battery_low_cell_v,
+            "Loaded cell voltage under which the battery is low: the vehicle lands (0 = not checked).";
+        FsBatPct = "FS_BAT_PCT", Float, [0.0, 90.0], "%", reboot: false,
+            default: d.stack.failsafe.battery_low_fraction * 100.0,
+            "Remaining charge under which the battery is low: the vehicle lands (0 = not checked).";
+        FsBatTime = "FS_BAT_TIME", Float, [0.0, 30.0], "s", reboot: false,
+            default: d.stack.failsafe.battery_low_time_s,
+            "How long a battery reading must stay low before it counts (a sag under a burst of thrust is not a low battery).";
+        FsFlipTilt = "FS_FLIP_TILT", Float, [30.0, 180.0], "deg", reboot: false,
+            default: d.stack.failsafe.flip_tilt_rad.to_degrees(),
+            "Tilt past which the vehicle counts as flipped outside a trajectory (takeoff, hold, land): it disarms.";
+        FsFlipTime = "FS_FLIP_TIME", Float, [0.02, 5.0], "s", reboot: false,
+            default: d.stack.failsafe.flip_time_s,
+            "How long the tilt must last to count as a flip.";
+        FsCrashAcc = "FS_CRASH_ACC", Float, [20.0, 2000.0], "m/s^2", reboot: false,
+            default: d.stack.failsafe.crash_accel_mps2,
+            "Measured specific force that counts as an impact: the vehicle disarms.";
+        FsDescentSpd = "FS_DESCENT_SPD", Float, [0.2, 3.0], "m/s", reboot: false,
+            default: d.stack.failsafe.descent_speed_mps,
+            "Descent speed of the failsafe descent on attitude alone.";
+        ComArmTilt = "COM_ARM_TILT", Float, [1.0, 60.0], "deg", reboot: false,
+            default: d.stack.supervisor.arm_max_tilt_rad.to_degrees(),
+            "Largest tilt at which the vehicle may arm (pre-arm check).";
+    }
+
+    group Geofence {
+        GfAction = "GF_ACTION", Enum(&FenceAction::LABELS), [0.0, 3.0], "", reboot: false,
+            default: FenceAction::Land.index() as f32,
+            "What to do when the estimate leaves the fence box or rises above its ceiling.";
+        GfEastMin = "GF_EAST_MIN", Float, [-100000.0, 0.0], "m", reboot: false,
+            default: d.stack.failsafe.fence.east_m.0,
+            "West face of the fence: smallest allowed east coordinate of the local frame.";
+        GfEastMax = "GF_EAST_MAX", Float, [0.0, 100000.0], "m", reboot: false,
+            default: d.stack.failsafe.fence.east_m.1,
+            "East face of the fence: largest allowed east coordinate of the local frame.";
+        GfNorthMin = "GF_NORTH_MIN", Float, [-100000.0, 0.0], "m", reboot: false,
+            default: d.stack.failsafe.fence.north_m.0,
+            "South face of the fence: smallest allowed north coordinate of the local frame.";
+        GfNorthMax = "GF_NORTH_MAX", Float, [0.0, 100000.0], "m", reboot: false,
+            default: d.stack.failsafe.fence.north_m.1,
+            "North face of the fence: largest allowed north coordinate of the local frame.";
+        GfAltMax = "GF_ALT_MAX", Float, [0.5, 10000.0], "m", reboot: false,
+            default: d.stack.failsafe.fence.ceiling_m,
+            "Ceiling of the fence, above the local frame's floor.";
     }
 
     group Supervisor {

@@ -67,8 +67,13 @@ impl Xorshift {
 
 /// A random valid value of `m`: for a float, by turns uniform in value, log-uniform, and uniform
 /// over the bit patterns of the range (every magnitude, subnormals included when the range
-/// starts at 0), so the shortest round-trip text is tried across the whole range.
+/// starts at 0), so the shortest round-trip text is tried across the whole range. A range below
+/// zero (`[min, 0]`, the fence's west and south faces) is drawn as its mirror and negated.
 fn random_value(rng: &mut Xorshift, m: &ParamMeta) -> f32 {
+    if m.max <= 0.0 && m.min < 0.0 {
+        let mirror = ParamMeta { min: -m.max, max: -m.min, ..*m };
+        return -random_value(rng, &mirror);
+    }
     if m.ty.is_integer() {
         return rng.in_range(m.min as u64, m.max as u64) as f32;
     }
@@ -91,7 +96,10 @@ fn the_defaults_round_trip_exactly() {
 
 #[test]
 fn random_in_range_values_round_trip_exactly() {
-    assert!(ParamMeta::all().iter().all(|m| m.min >= 0.0), "the generator assumes ranges from 0 up");
+    assert!(
+        ParamMeta::all().iter().all(|m| m.min >= 0.0 || m.max <= 0.0),
+        "the generator assumes ranges on one side of zero"
+    );
     let mut rng = Xorshift(0x9E37_79B9_7F4A_7C15);
     for round in 0..300 {
         let mut values = all_values(&reference());
@@ -325,6 +333,6 @@ fn render_writes_integers_as_integers_and_floats_as_floats() {
         let is_float = value.contains(['.', 'e']);
         assert_eq!(is_float, m.ty == ParamType::Float, "{line}");
     }
-    assert_eq!(text.matches("\n# --- ").count() + usize::from(text.starts_with("# --- ")), 11);
+    assert_eq!(text.matches("\n# --- ").count() + usize::from(text.starts_with("# --- ")), 12);
     assert_eq!(COUNT, parse_ok(&text).len());
 }

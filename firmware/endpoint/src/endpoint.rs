@@ -15,7 +15,7 @@ use crate::services::streams::{IntervalRefused, Streams};
 use crate::services::upload::{NO_SEGMENT, Peer, UploadConfig, UploadEvent, UploadReceiver};
 use crate::telemetry::{self, LoadedInfo};
 use crate::vehicle::{Applied, Vehicle};
-use cyb_core::supervisor::FlightMode;
+use cyb_core::supervisor::{FailsafeAction, FlightMode};
 use cyb_core::time::TimeUs;
 use cyb_core::trajectory::feasibility::first_discontinuity;
 use cyb_core::variants::{InnerKind, OuterKind};
@@ -168,6 +168,11 @@ impl Endpoint {
         self.counters.handled = self.counters.handled.saturating_add(1);
         let peer = Peer { system: header.system_id as u8, component: header.component_id };
         match msg {
+            // A ground station's heartbeat keeps the link failsafe quiet (other vehicles' and
+            // components' heartbeats do not).
+            MavMessage::HEARTBEAT(h) if h.mavtype == MavType::MAV_TYPE_GCS => {
+                v.stack_mut().on_gcs_heartbeat(now)
+            }
             MavMessage::PARAM_REQUEST_LIST(_) => self.param_list.start(now),
             MavMessage::PARAM_REQUEST_READ(m) => {
                 let id = if m.param_index >= 0 {
@@ -690,6 +695,16 @@ impl Endpoint {
         self.check_upload(now, v, out);
         if let Some(what) = v.take_refusal() {
             self.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("parameters not applied: {what} refused"));
+        }
+        // Every failsafe is said, so it is in every log of the link.
+        while let Some(e) = v.stack_mut().take_failsafe_event() {
+            let severity = if e.action >= FailsafeAction::Descend {
+                MavSeverity::MAV_SEVERITY_EMERGENCY
+            } else {
+                MavSeverity::MAV_SEVERITY_CRITICAL
+            };
+            self.say(severity, format_args!("{e}"));
+            let _ = self.pending.push_back(HEARTBEAT_DATA::ID);
         }
         let v: &Vehicle = v;
         self.observe(now, v);

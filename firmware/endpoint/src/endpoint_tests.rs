@@ -288,17 +288,24 @@ fn a_controller_fallback_is_said_and_shows_in_the_status() {
     let mut seg = PolySegment::hold(Vec3::zeros(), 0.0, 10.0);
     seg.coeffs[0][7] = 3.0e38;
     let t = cyb_core::trajectory::PiecewisePolynomial::from_segments(&[seg]).unwrap();
+    // It leaves any fence, so the fence is off here.
+    r.v.params_mut().set(ParamId::GfAction, 0.0).unwrap();
     r.run(10);
     r.v.stack_mut().load_trajectory(&t).unwrap();
     r.v.stack_mut().arm(r.now).unwrap();
     r.v.stack_mut().start_trajectory(r.now).unwrap();
-    r.run(3000);
+    let mut texts = std::vec::Vec::new();
+    for _ in 0..600 {
+        r.run(5);
+        texts.extend(r.texts());
+        if r.v.stack().counters().outer_fallbacks > 0 {
+            break;
+        }
+    }
     assert!(r.v.stack().counters().outer_fallbacks > 0);
-    assert!(
-        r.texts().iter().any(|t| t == "geometric failed: flying the levelling fallback"),
-        "{:?}",
-        r.texts()
-    );
+    r.run(2);
+    texts.extend(r.texts());
+    assert!(texts.iter().any(|t| t == "geometric failed: flying the levelling fallback"), "{texts:?}");
     r.send(cmd(MavCmd::MAV_CMD_REQUEST_MESSAGE, [51010.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0));
     let status = r.take().into_iter().rev().find_map(|m| match m {
         MavMessage::CYB_CONTROLLER_STATUS(s) => Some(s),
@@ -307,6 +314,13 @@ fn a_controller_fallback_is_said_and_shows_in_the_status() {
     let s = status.unwrap();
     assert_eq!(s.fallback, CybFallbackReason::CYB_FALLBACK_REASON_NON_FINITE);
     assert!(s.fallback_count > 0);
+    // It keeps failing: the outer-failure failsafe would land, but with no usable reference to
+    // plan a landing from, the vehicle descends on attitude alone (the STATUSTEXT comes in chunks).
+    r.run(500);
+    let texts = r.texts();
+    assert!(texts.iter().any(|t| t == "failsafe: outer loop failed 25 steps in a row: des"), "{texts:?}");
+    assert_eq!(r.v.stack().mode(), cyb_core::supervisor::FlightMode::Land);
+    assert!(r.v.stack().descending_blind());
 }
 
 #[test]

@@ -5,7 +5,7 @@ use crate::modes;
 use crate::vehicle::Vehicle;
 use cyb_core::estimation::eskf::Gate;
 use cyb_core::scheduler::ActivePlan;
-use cyb_core::supervisor::FlightMode;
+use cyb_core::supervisor::{FailsafeAction, FlightMode};
 use cyb_core::time::TimeUs;
 use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, OuterKind};
 use cyb_protocol::MavMessage;
@@ -35,7 +35,14 @@ pub fn heartbeat(v: &Vehicle) -> MavMessage {
     if mode.is_flying() {
         base |= MavModeFlag::MAV_MODE_FLAG_AUTO_ENABLED | MavModeFlag::MAV_MODE_FLAG_GUIDED_ENABLED;
     }
-    let status = if mode.is_flying() {
+    // A failsafe in progress: EMERGENCY when it took the vehicle's control away (a descent on
+    // attitude alone), CRITICAL while it flies its own landing or hold.
+    let failsafe = v.stack().failsafe_action();
+    let status = if mode.is_flying() && failsafe >= FailsafeAction::Descend {
+        MavState::MAV_STATE_EMERGENCY
+    } else if mode.is_flying() && failsafe > FailsafeAction::None {
+        MavState::MAV_STATE_CRITICAL
+    } else if mode.is_flying() {
         MavState::MAV_STATE_ACTIVE
     } else if v.stack().estimator().as_dyn().healthy() {
         MavState::MAV_STATE_STANDBY

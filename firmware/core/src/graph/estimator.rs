@@ -20,6 +20,15 @@ pub enum UpdateOutcome {
     Ignored,
 }
 
+/// How well the estimator knows where the vehicle is (what the position failsafes watch).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PositionHealth {
+    /// Age of the last fused position fix [s], `None` before the first.
+    pub fix_age_s: Option<f32>,
+    /// Position σ, `sqrt(tr(P_pp)/3)` [m] (infinite without an estimate).
+    pub std_m: f32,
+}
+
 /// A state estimator: sensor samples in, [`VehicleState`] out.
 pub trait Estimator {
     /// An IMU sample (the propagation input).
@@ -49,5 +58,13 @@ pub trait Estimator {
     /// True when the estimate is good enough to fly on.
     fn healthy(&self) -> bool {
         self.state().is_some()
+    }
+    /// The position fix age and σ. The default, for estimators that are handed the true state,
+    /// is a fix as fresh as the state and no uncertainty.
+    fn position_health(&self) -> PositionHealth {
+        match self.state() {
+            Some(_) => PositionHealth { fix_age_s: Some(0.0), std_m: 0.0 },
+            None => PositionHealth { fix_age_s: None, std_m: f32::INFINITY },
+        }
     }
 }

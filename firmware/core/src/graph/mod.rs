@@ -18,5 +18,5 @@ pub use controller::{
     ControlFault, InnerController, InnerInputs, InnerOutput, OuterController, OuterDiagnostics,
     ReferenceSampling,
 };
-pub use estimator::{Estimator, UpdateOutcome};
+pub use estimator::{Estimator, PositionHealth, UpdateOutcome};
 pub use trajectory::{Sampler, Trajectory};

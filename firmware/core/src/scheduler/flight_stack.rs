@@ -1,5 +1,6 @@
 //! [`FlightStack`]: the whole flight graph behind one set of callbacks and one `tick`.
 
+use super::attitude_only::level_hover;
 use super::counters::{StackCounters, bump, fault_index};
 use crate::allocation::{AllocationError, WlsAllocation, WlsConfig};
 use crate::control::outer::{GeometricGains, MpcTuning};
@@ -9,8 +10,10 @@ use crate::graph::{
     UpdateOutcome,
 };
 use crate::sampling::{SpatialSampler, SpatialSamplerConfig, TimeSampler};
+use crate::supervisor::failsafe::{EventQueue, FailsafeMonitor};
 use crate::supervisor::{
-    ArmRefusal, CommandRefusal, FlightMode, PlanLimits, Supervisor, SupervisorConfig, plans,
+    ArmRefusal, CommandRefusal, FailsafeAction, FailsafeConfig, FailsafeKind, FlightMode, PlanLimits,
+    Supervisor, SupervisorConfig, plans,
 };
 use crate::time::{DurationUs, TimeUs};
 use crate::trajectory::PiecewisePolynomial;
@@ -45,6 +48,8 @@ pub struct StackConfig {
     pub estimate_timeout_s: f32,
     /// Supervisor thresholds.
     pub supervisor: SupervisorConfig,
+    /// Failsafe thresholds and actions.
+    pub failsafe: FailsafeConfig,
     /// Gains of the geometric controller, as the outer loop and as the fallback; `None` takes the
     /// set matched to the inner loop ([`GeometricGains::matched_to`]).
     pub geometric_gains: Option<GeometricGains>,
@@ -65,6 +70,7 @@ impl Default for StackConfig {
             inner_rate_hz: 1000.0,
             estimate_timeout_s: 0.1,
             supervisor: SupervisorConfig::default(),
+            failsafe: FailsafeConfig::default(),
             geometric_gains: None,
             inner: InnerTuning::default(),
             allocation: WlsConfig::default(),
@@ -155,6 +161,8 @@ enum AfterOnboard {
     StartLoaded,
 }
 
+mod failsafes;
+
 /// The flight graph, scheduled.
 pub struct FlightStack {
     vehicle: VehicleParams,
@@ -192,6 +200,25 @@ pub struct FlightStack {
     wrench: Wrench,
     commands: RotorCommands,
     counters: StackCounters,
+    failsafe: FailsafeState,
+}
+
+/// What the failsafes need to remember between steps.
+#[derive(Clone, Copy, Debug, Default)]
+struct FailsafeState {
+    monitor: FailsafeMonitor,
+    /// Raised events, for the endpoint to report.
+    events: EventQueue,
+    /// The most severe action taken in this flight.
+    action: FailsafeAction,
+    /// The ground station's last heartbeat.
+    last_gcs: Option<TimeUs>,
+    /// Since when every position fix has been refused by the gate.
+    refusing_since: Option<TimeUs>,
+    /// Failed outer steps in a row.
+    outer_faults_in_row: u32,
+    /// The descent on attitude alone: since when, and since when it has stopped descending.
+    descent: Option<(TimeUs, Option<TimeUs>)>,
 }
 
 impl FlightStack {
@@ -252,6 +279,7 @@ impl FlightStack {
             wrench: Wrench::default(),
             commands: RotorCommands::disarmed(TimeUs::ZERO),
             counters: StackCounters::default(),
+            failsafe: FailsafeState::default(),
         })
     }
 
@@ -298,6 +326,24 @@ impl FlightStack {
         if !self.resting_on_ground(&state) {
             return Err(ArmRefusal::NotOnGround);
         }
+        if now.secs_since(self.imu.time) > self.config.estimate_timeout_s {
+            return Err(ArmRefusal::ImuStale);
+        }
+        if state.attitude.tilt_rad() > self.config.supervisor.arm_max_tilt_rad {
+            return Err(ArmRefusal::NotLevel);
+        }
+        // The failsafe conditions, checked now (they are watched at the outer rate only in flight).
+        self.observe_failsafes(now, &state);
+        if let Some(kind) = FailsafeKind::ALL.into_iter().find(|k| self.failsafe.monitor.is_active(*k)) {
+            return Err(ArmRefusal::Failsafe(kind));
+        }
+        if self.loaded.as_ref().is_some_and(|t| failsafes::leaves_fence(t, &self.config.failsafe)) {
+            return Err(ArmRefusal::TrajectoryOutsideFence);
+        }
+        self.failsafe.monitor.rearm();
+        self.failsafe.action = FailsafeAction::None;
+        self.failsafe.descent = None;
+        self.failsafe.outer_faults_in_row = 0;
         self.outer.as_dyn_mut().reset();
         if let Some(f) = self.fallback.as_mut() {
             f.as_dyn_mut().reset();
@@ -318,6 +364,7 @@ impl FlightStack {
         self.supervisor.disarm(now);
         self.active = ActivePlan::None;
         self.pending = None;
+        self.failsafe.descent = None;
     }
 
     /// Disarms. On the ground (idle, or resting at the end of a landing) it always may; in the air
@@ -396,6 +443,7 @@ impl FlightStack {
                 allowed: "0.2 … 50 m",
             });
         }
+        self.take_over(FailsafeAction::None)?;
         match self.supervisor.mode() {
             FlightMode::Takeoff => return Ok(()),
             FlightMode::Idle => {}
@@ -416,6 +464,10 @@ impl FlightStack {
         }
         if mode == FlightMode::Disarmed {
             return Err(CommandRefusal::Disarmed);
+        }
+        self.take_over(FailsafeAction::None)?;
+        if self.loaded.as_ref().is_some_and(|t| failsafes::leaves_fence(t, &self.config.failsafe)) {
+            return Err(CommandRefusal::Arm(ArmRefusal::TrajectoryOutsideFence));
         }
         if mode == FlightMode::Land {
             return Err(CommandRefusal::WrongMode { mode, needs: "idle, takeoff or hold" });
@@ -450,6 +502,7 @@ impl FlightStack {
 
     /// Brakes and holds where the vehicle can stop. Repeating it while holding is accepted.
     pub fn hold(&mut self, now: TimeUs) -> Result<(), CommandRefusal> {
+        self.take_over(FailsafeAction::Hold)?;
         match self.supervisor.mode() {
             FlightMode::Hold => return Ok(()),
             FlightMode::Takeoff | FlightMode::Trajectory | FlightMode::Land => {}
@@ -463,8 +516,12 @@ impl FlightStack {
     /// Brakes, descends to the floor and disarms once landed. Idle on the ground it disarms at
     /// once. Repeating it while landing is accepted.
     pub fn land(&mut self, now: TimeUs) -> Result<(), CommandRefusal> {
+        // A user's land during a descent on attitude alone (once no condition holds) plans a
+        // landing on the estimate instead.
+        let blind = self.failsafe.descent.is_some();
+        self.take_over(FailsafeAction::Land)?;
         match self.supervisor.mode() {
-            FlightMode::Land => return Ok(()),
+            FlightMode::Land if !blind => return Ok(()),
             FlightMode::Idle => {
                 self.kill(now);
                 return Ok(());
@@ -502,6 +559,7 @@ impl FlightStack {
         self.config.geometric_gains = config.geometric_gains;
         self.config.inner = config.inner;
         self.config.supervisor = config.supervisor;
+        self.config.failsafe = config.failsafe;
         self.config.estimate_timeout_s = config.estimate_timeout_s;
         self.supervisor.set_config(config.supervisor);
         Ok(())
@@ -571,6 +629,11 @@ impl FlightStack {
     pub fn on_odometry(&mut self, odometry: &Odometry) {
         let o = self.estimator.as_dyn_mut().on_odometry(odometry);
         self.counters.odometry.record(o);
+        match o {
+            UpdateOutcome::Applied => self.note_fix_outcome(odometry.time, false),
+            UpdateOutcome::Rejected { .. } => self.note_fix_outcome(odometry.time, true),
+            _ => {}
+        }
     }
     /// A barometer sample.
     pub fn on_baro(&mut self, baro: &BaroSample) {
@@ -616,6 +679,11 @@ impl FlightStack {
             return self.commands;
         };
         if now >= self.next_outer {
+            self.observe_failsafes(now, &state);
+            if !self.supervisor.mode().is_armed() {
+                self.commands = RotorCommands::disarmed(now);
+                return self.commands;
+            }
             self.run_outer(now, &state);
             self.next_outer = advance(self.next_outer, self.outer_period, now);
         }
@@ -653,6 +721,9 @@ impl FlightStack {
     }
 
     fn run_outer(&mut self, now: TimeUs, state: &VehicleState) {
+        if self.run_descent(now, state) {
+            return;
+        }
         if self.active == ActivePlan::Onboard
             && self.after_onboard != AfterOnboard::Stay
             && now.secs_since(self.sampler.start()) >= self.onboard.duration_s()
@@ -700,7 +771,9 @@ impl FlightStack {
         let Some(plan) = plan_of(self.active, &self.onboard, &self.loaded) else {
             return;
         };
-        match self.outer.as_dyn_mut().update(state, &self.reference, plan) {
+        let outcome = self.outer.as_dyn_mut().update(state, &self.reference, plan);
+        self.failsafe.note_outer_step(outcome.is_err());
+        match outcome {
             Ok(cmd) => {
                 let delay = match self.outer.kind() {
                     OuterKind::Mpctc | OuterKind::Nmpc if self.config.emulate_solve_delay => {
@@ -901,26 +974,6 @@ fn plan_of<'a>(
 
 /// Fastest start a trajectory may have when it is started from the ground [m/s].
 const START_AT_REST_MPS: f32 = 0.1;
-
-/// Gain of the levelling fallback [1/s].
-const LEVEL_GAIN_PER_S: f32 = 6.0;
-
-/// The last-resort outer command: level the vehicle (keeping its heading) at hover thrust. When the
-/// state itself is unusable it holds zero rates.
-fn level_hover(vehicle: &VehicleParams, state: &VehicleState, now: TimeUs) -> ThrustRates {
-    let yaw = state.attitude.yaw_rad();
-    let level = crate::frames::Attitude::from_euler_rad(0.0, 0.0, yaw);
-    let q_e = state.attitude.0.inverse() * level.0;
-    let sign = if q_e.w >= 0.0 { 1.0 } else { -1.0 };
-    let rate = Vec3::new(q_e.i, q_e.j, 0.0) * (2.0 * sign * LEVEL_GAIN_PER_S);
-    let rate = if rate.is_finite() { rate.clamp_abs(&vehicle.max_body_rate_radps) } else { Vec3::zeros() };
-    ThrustRates {
-        time: now,
-        collective_thrust_n: vehicle.weight_n(),
-        body_rate_radps: rate,
-        body_accel_radps2: Vec3::zeros(),
-    }
-}
 
 /// The next deadline after `deadline`; when the host fell behind by more than a period, the schedule
 /// restarts from `now` instead of running a burst of late steps.
@@ -1139,7 +1192,18 @@ mod tests {
         // A septic coefficient that overflows f32 a few seconds in.
         let mut seg = PolySegment::hold(Vec3::zeros(), 0.0, 10.0);
         seg.coeffs[0][7] = 3.0e38;
-        let mut s = flying(&PiecewisePolynomial::from_segments(&[seg]).unwrap());
+        let traj = PiecewisePolynomial::from_segments(&[seg]).unwrap();
+        // The fence refuses it: it leaves any box.
+        let mut s = stack();
+        s.on_ground_truth(&at_rest(TimeUs(0), 0.0));
+        s.load_trajectory(&traj).unwrap();
+        assert_eq!(s.arm(TimeUs(0)), Err(ArmRefusal::TrajectoryOutsideFence));
+        // Without the fence it flies, and the fallback catches the non-finite reference.
+        let mut config = StackConfig::default();
+        config.failsafe.fence.action = FailsafeAction::None;
+        s.retune(&config).unwrap();
+        s.arm(TimeUs(0)).unwrap();
+        s.start_trajectory(TimeUs(0)).unwrap();
         let now = TimeUs(5_000_000);
         s.on_ground_truth(&at_rest(now, 0.0));
         let c = s.tick(now);

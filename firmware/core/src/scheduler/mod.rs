@@ -5,6 +5,7 @@
 //! runs each loop whose deadline has passed, in graph order: estimator state → sampler → outer →
 //! inner → allocation. Deadlines are integer microseconds, so a run is reproducible bit for bit.
 
+mod attitude_only;
 mod counters;
 mod flight_stack;
 

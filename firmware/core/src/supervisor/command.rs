@@ -1,6 +1,6 @@
 //! Why a flight command (takeoff, start, hold, land, disarm) was refused.
 
-use super::{ArmRefusal, FlightMode};
+use super::{ArmRefusal, FailsafeAction, FailsafeKind, FlightMode};
 
 /// Why a flight command was refused; its `Display` is the message a user sees.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,6 +33,13 @@ pub enum CommandRefusal {
     PlanFailed,
     /// The transfer to the trajectory's start would break a limit.
     TransferInfeasible(crate::trajectory::feasibility::Infeasible),
+    /// A failsafe is in progress and its condition still holds.
+    Failsafe {
+        /// A condition that holds.
+        kind: FailsafeKind,
+        /// What the vehicle is doing about it.
+        action: FailsafeAction,
+    },
     /// The argument is out of range.
     BadArgument {
         /// Which argument.
@@ -60,6 +67,14 @@ impl core::fmt::Display for CommandRefusal {
             CommandRefusal::PlanFailed => f.write_str("could not plan from the current reference"),
             CommandRefusal::TransferInfeasible(inf) => {
                 write!(f, "the transfer to the start is infeasible: {inf}")
+            }
+            CommandRefusal::Failsafe { kind, action } => {
+                write!(
+                    f,
+                    "failsafe in progress ({}: {}); kill or disarm are allowed",
+                    kind.name(),
+                    action.name()
+                )
             }
             CommandRefusal::BadArgument { name, value, allowed } => {
                 write!(f, "{name} = {value}: allowed {allowed}")

@@ -83,6 +83,14 @@ pub enum ArmRefusal {
     EstimateStale,
     /// The vehicle is not resting on the ground.
     NotOnGround,
+    /// The vehicle is tilted more than `arm_max_tilt_rad`.
+    NotLevel,
+    /// No IMU sample within the estimate timeout.
+    ImuStale,
+    /// A failsafe condition holds (a stale position source, a low battery, outside the fence…).
+    Failsafe(super::FailsafeKind),
+    /// The loaded trajectory leaves the geofence.
+    TrajectoryOutsideFence,
 }
 
 impl core::fmt::Display for ArmRefusal {
@@ -91,6 +99,10 @@ impl core::fmt::Display for ArmRefusal {
             ArmRefusal::EstimatorNotReady => "estimator not ready",
             ArmRefusal::EstimateStale => "estimate is stale",
             ArmRefusal::NotOnGround => "vehicle is not resting on the ground",
+            ArmRefusal::NotLevel => "vehicle is not level",
+            ArmRefusal::ImuStale => "no IMU samples",
+            ArmRefusal::Failsafe(kind) => kind.name(),
+            ArmRefusal::TrajectoryOutsideFence => "the loaded trajectory leaves the geofence",
         })
     }
 }
@@ -119,6 +131,8 @@ pub struct SupervisorConfig {
     pub start_tolerance_m: f32,
     /// Armed on the ground with nothing to do for this long, the vehicle disarms [s].
     pub idle_disarm_s: f32,
+    /// Largest tilt at which the vehicle may arm [rad].
+    pub arm_max_tilt_rad: f32,
 }
 
 impl Default for SupervisorConfig {
@@ -134,6 +148,7 @@ impl Default for SupervisorConfig {
             transfer_speed_mps: 1.0,
             start_tolerance_m: 0.3,
             idle_disarm_s: 10.0,
+            arm_max_tilt_rad: 15f32.to_radians(),
         }
     }
 }

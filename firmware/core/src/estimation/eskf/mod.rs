@@ -420,6 +420,11 @@ impl Estimator for Eskf {
     fn healthy(&self) -> bool {
         self.health().healthy()
     }
+
+    fn position_health(&self) -> crate::graph::PositionHealth {
+        let h = self.health();
+        crate::graph::PositionHealth { fix_age_s: h.fix_age_s, std_m: h.position_std_m }
+    }
 }
 
 #[cfg(test)]
