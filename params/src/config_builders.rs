@@ -244,6 +244,7 @@ impl ParamSnapshot {
             flip_tilt_rad: self.get(P::FsFlipTilt).to_radians(),
             flip_time_s: self.get(P::FsFlipTime),
             crash_accel_mps2: self.get(P::FsCrashAcc),
+            crash_min_speed_mps: self.get(P::FsCrashSpd),
             descent_speed_mps: self.get(P::FsDescentSpd),
         }
     }

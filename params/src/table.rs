@@ -396,6 +396,9 @@ define_params! {
         FsCrashAcc = "FS_CRASH_ACC", Float, [20.0, 2000.0], "m/s^2", reboot: false,
             default: d.stack.failsafe.crash_accel_mps2,
             "Measured specific force that counts as an impact: the vehicle disarms.";
+        FsCrashSpd = "FS_CRASH_SPD", Float, [0.5, 20.0], "m/s", reboot: false,
+            default: d.stack.failsafe.crash_min_speed_mps,
+            "Slowest estimated speed at which an impact counts as a crash (a touchdown's contact is slower, and can be as sharp).";
         FsDescentSpd = "FS_DESCENT_SPD", Float, [0.2, 3.0], "m/s", reboot: false,
             default: d.stack.failsafe.descent_speed_mps,
             "Descent speed of the failsafe descent on attitude alone.";

@@ -445,6 +445,7 @@ fn fly_from(
         outer_fallbacks: stack.counters().outer_fallbacks,
         inner_fallbacks: stack.counters().inner_fallbacks,
         saturated_allocations: stack.counters().saturated_allocations,
+        failsafes: stack.failsafe_history().map(|e| (e.time.as_secs_f64(), e.to_string())).collect(),
     };
     let log = log.map(|l| {
         let arm_s = armed_at.map(|t| t.as_secs_f64());

@@ -237,6 +237,8 @@ pub struct FlightReport {
     pub inner_fallbacks: u32,
     /// Allocations that hit a rotor limit.
     pub saturated_allocations: u32,
+    /// The failsafes raised in flight, as their STATUSTEXTs say them, with the sim time [s].
+    pub failsafes: Vec<(f64, String)>,
 }
 
 impl fmt::Display for FlightReport {
@@ -263,6 +265,9 @@ impl fmt::Display for FlightReport {
             writeln!(f, "plant     UNMODELLED {}", self.plant_errors.applied.join("; "))?;
         } else {
             writeln!(f, "plant     nominal")?;
+        }
+        for (t, text) in &self.failsafes {
+            writeln!(f, "FAILSAFE  {t:.2} s  {text}")?;
         }
         writeln!(
             f,

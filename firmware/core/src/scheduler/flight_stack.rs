@@ -203,12 +203,17 @@ pub struct FlightStack {
     failsafe: FailsafeState,
 }
 
+/// Failsafe events kept for reports, per flight.
+pub const FAILSAFE_HISTORY: usize = 16;
+
 /// What the failsafes need to remember between steps.
 #[derive(Clone, Copy, Debug, Default)]
 struct FailsafeState {
     monitor: FailsafeMonitor,
     /// Raised events, for the endpoint to report.
     events: EventQueue,
+    /// The first [`FAILSAFE_HISTORY`] events since arming, for reports.
+    history: [Option<crate::supervisor::FailsafeEvent>; FAILSAFE_HISTORY],
     /// The most severe action taken in this flight.
     action: FailsafeAction,
     /// The ground station's last heartbeat.
@@ -341,6 +346,7 @@ impl FlightStack {
             return Err(ArmRefusal::TrajectoryOutsideFence);
         }
         self.failsafe.monitor.rearm();
+        self.failsafe.history = [None; FAILSAFE_HISTORY];
         self.failsafe.action = FailsafeAction::None;
         self.failsafe.descent = None;
         self.failsafe.outer_faults_in_row = 0;

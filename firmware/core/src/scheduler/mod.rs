@@ -10,4 +10,6 @@ mod counters;
 mod flight_stack;
 
 pub use counters::{OutcomeCounts, StackCounters};
-pub use flight_stack::{ActivePlan, FlightStack, LoadRefused, Selection, StackConfig, StackError};
+pub use flight_stack::{
+    ActivePlan, FAILSAFE_HISTORY, FlightStack, LoadRefused, Selection, StackConfig, StackError,
+};

@@ -8,6 +8,7 @@
 //! and the next condition acts again. Kill and disarm are never refused.
 
 use super::{ActivePlan, FlightStack};
+use crate::frames::Vec3;
 use crate::graph::Trajectory;
 use crate::scheduler::attitude_only::level_descent;
 use crate::supervisor::failsafe::{BatteryLevel, Observations};
@@ -17,6 +18,8 @@ use crate::trajectory::PiecewisePolynomial;
 use crate::types::{RotorCommands, VehicleState};
 use crate::variants::{InnerKind, OuterKind};
 
+/// Smallest reference thrust acceleration whose direction the flip check trusts [m/s²].
+const MIN_THRUST_ACCEL_MPS2: f32 = 3.0;
 /// How long the descent on attitude alone runs before it looks for the touchdown [s].
 const DESCENT_SETTLE_S: f32 = 1.5;
 /// Vertical speed under which the descent counts as stopped [m/s].
@@ -33,6 +36,12 @@ impl FlightStack {
     /// A heartbeat from a ground station (the link failsafe watches for their silence).
     pub fn on_gcs_heartbeat(&mut self, now: TimeUs) {
         self.failsafe.last_gcs = Some(now);
+    }
+
+    /// The failsafe events of this flight (since arming), oldest first, the first
+    /// [`FAILSAFE_HISTORY`](super::FAILSAFE_HISTORY) of them.
+    pub fn failsafe_history(&self) -> impl Iterator<Item = &FailsafeEvent> {
+        self.failsafe.history.iter().flatten()
     }
 
     /// The oldest failsafe event not yet taken (for the endpoint's STATUSTEXT).
@@ -70,7 +79,6 @@ impl FlightStack {
         let battery = self.battery_level();
         Observations {
             flying: mode.is_flying(),
-            in_trajectory: mode == FlightMode::Trajectory && self.active == ActivePlan::Loaded,
             gcs_silence_s: self.failsafe.last_gcs.map(|t| now.secs_since(t)),
             position_fix_age_s: position.fix_age_s,
             position_std_m: position.std_m,
@@ -79,9 +87,27 @@ impl FlightStack {
             position_m: [state.position_m.x(), state.position_m.y(), state.position_m.z()],
             esc_silence_s: self.rotor_feedback.map(|f| now.secs_since(f.time)),
             battery,
-            tilt_rad: state.attitude.tilt_rad(),
+            thrust_axis_error_rad: self.thrust_axis_error_rad(state),
             specific_force_mps2: self.imu.accel_mps2.norm(),
+            speed_mps: state.velocity_mps.norm(),
         }
+    }
+
+    /// The angle between the body z axis and the thrust direction the reference asks for,
+    /// `(a_ref + g e_z) / |a_ref + g e_z|`; world up while not flying a plan, during the descent on
+    /// attitude alone, and when the reference asks for less than [`MIN_THRUST_ACCEL_MPS2`]
+    /// (its direction is then meaningless) [rad].
+    fn thrust_axis_error_rad(&self, state: &VehicleState) -> f32 {
+        let up = Vec3::new(0.0, 0.0, 1.0);
+        let a = self.reference.flat.acceleration_mps2 + up * crate::vehicle::GRAVITY_MPS2;
+        let planned = self.active != ActivePlan::None && self.failsafe.descent.is_none();
+        let wanted = if planned && a.is_finite() && a.norm() > MIN_THRUST_ACCEL_MPS2 {
+            a * (1.0 / a.norm())
+        } else {
+            up
+        };
+        let cos = state.attitude.thrust_axis_world().dot(&wanted);
+        libm::acosf(if cos.is_finite() { cos.clamp(-1.0, 1.0) } else { -1.0 })
     }
 
     /// The battery as the failsafe sees it (none until a reading arrives).
@@ -122,7 +148,7 @@ impl FlightStack {
         if e.action <= self.failsafe.action {
             // Reported with what the vehicle keeps doing.
             e.action = e.action.max(self.failsafe.action);
-            self.failsafe.events.push(e);
+            self.failsafe.record(e);
             return;
         }
         let done = match e.action {
@@ -148,7 +174,7 @@ impl FlightStack {
             e.action = FailsafeAction::Descend;
         }
         self.failsafe.action = e.action;
-        self.failsafe.events.push(e);
+        self.failsafe.record(e);
     }
 
     /// Refuses a user command of severity `level` while a more severe failsafe action is in
@@ -213,6 +239,14 @@ pub(super) fn leaves_fence(
 }
 
 impl super::FailsafeState {
+    /// Queues `e` for the endpoint and keeps it in the flight's history.
+    fn record(&mut self, e: FailsafeEvent) {
+        self.events.push(e);
+        if let Some(slot) = self.history.iter_mut().find(|s| s.is_none()) {
+            *slot = Some(e);
+        }
+    }
+
     /// Records the outcome of one outer step (the outer-failure check's count).
     pub(super) fn note_outer_step(&mut self, failed: bool) {
         self.outer_faults_in_row = if failed { self.outer_faults_in_row.saturating_add(1) } else { 0 };
@@ -223,7 +257,7 @@ impl super::FailsafeState {
 mod tests {
     use super::super::{Selection, StackConfig};
     use super::*;
-    use crate::frames::{Attitude, Vec3};
+    use crate::frames::Attitude;
     use crate::supervisor::ArmRefusal;
     use crate::types::ImuSample;
     use crate::variants::EstimatorKind;
@@ -342,7 +376,7 @@ mod tests {
         assert_eq!(e.kind, FailsafeKind::Geofence);
         assert!((e.value - 0.5).abs() < 1e-4, "{e:?}");
         for k in 10_011..=10_020u64 {
-            step(&mut st, state(TimeUs(k * 1000), [10.5, 0.0, 1.0], 0.0), 200.0);
+            step(&mut st, state(TimeUs(k * 1000), [10.5, 0.0, 1.0], -4.0), 200.0);
         }
         assert_eq!(st.mode(), FlightMode::Disarmed);
         assert_eq!(

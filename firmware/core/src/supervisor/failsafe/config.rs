@@ -75,6 +75,9 @@ pub struct FailsafeConfig {
     pub flip_time_s: f32,
     /// Specific force that counts as an impact [m/s²].
     pub crash_accel_mps2: f32,
+    /// Slowest estimated speed at which an impact counts as a crash [m/s] (a touchdown's contact
+    /// is slower).
+    pub crash_min_speed_mps: f32,
     /// Descent speed on attitude alone [m/s].
     pub descent_speed_mps: f32,
 }
@@ -96,6 +99,7 @@ impl Default for FailsafeConfig {
             flip_tilt_rad: 70f32.to_radians(),
             flip_time_s: 0.3,
             crash_accel_mps2: 150.0,
+            crash_min_speed_mps: 2.0,
             descent_speed_mps: 0.7,
         }
     }

@@ -14,8 +14,8 @@
 //! | [`Geofence`](FailsafeKind::Geofence) | the estimate outside the `GF_*` box or above `GF_ALT_MAX` | `GF_ACTION`: none, hold, land (default) or kill |
 //! | [`EscFeedbackLost`](FailsafeKind::EscFeedbackLost) | no rotor-speed feedback for `FS_ESC_TIMEOUT`, once some was received | the PID inner loop takes over from INDI, and the vehicle lands |
 //! | [`BatteryLow`](FailsafeKind::BatteryLow) | the cell voltage under `BAT_LOW_CELL_V`, or the remaining charge under `BAT_LOW_PCT` | land |
-//! | [`Flip`](FailsafeKind::Flip) | tilted past `FS_FLIP_TILT` for `FS_FLIP_TIME` outside a trajectory (takeoff, hold and land never tilt that far; a trajectory may loop) | disarm |
-//! | [`Crash`](FailsafeKind::Crash) | a specific force above `FS_CRASH_ACC` (more than the rotors can make) | disarm |
+//! | [`Flip`](FailsafeKind::Flip) | the body z axis more than `FS_FLIP_TILT` from the thrust direction the reference asks for, for `FS_FLIP_TIME` (a trajectory may loop; a flipped vehicle does not follow it) | disarm |
+//! | [`Crash`](FailsafeKind::Crash) | a specific force above `FS_CRASH_ACC` (more than the rotors can make) at more than `FS_CRASH_SPD` (a touchdown is slower) | disarm |
 //!
 //! Actions are ordered ([`FailsafeAction`]): a condition never replaces a more severe action in
 //! progress by a milder one.
@@ -45,7 +45,7 @@ pub enum FailsafeKind {
     EscFeedbackLost,
     /// The battery is low.
     BatteryLow,
-    /// The vehicle tipped over: tilted far for a while outside a trajectory.
+    /// The vehicle tipped over: its thrust axis far from the reference's for a while.
     Flip,
     /// The vehicle hit something: a specific force no flight produces.
     Crash,
@@ -156,7 +156,7 @@ impl core::fmt::Display for FailsafeEvent {
             FailsafeKind::Geofence => write!(f, "failsafe: geofence breached by {v:.1} m"),
             FailsafeKind::EscFeedbackLost => write!(f, "failsafe: no rotor feedback for {v:.2} s"),
             FailsafeKind::BatteryLow => write!(f, "failsafe: battery low ({v:.2} V/cell)"),
-            FailsafeKind::Flip => write!(f, "failsafe: flipped ({v:.0}° tilt)"),
+            FailsafeKind::Flip => write!(f, "failsafe: flipped ({v:.0}° off)"),
             FailsafeKind::Crash => write!(f, "failsafe: impact ({v:.0} m/s²)"),
         }?;
         write!(f, ": {}", self.action.name())

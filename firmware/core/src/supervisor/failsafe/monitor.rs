@@ -22,8 +22,6 @@ pub struct BatteryLevel {
 pub struct Observations {
     /// The controllers fly a plan (not disarmed, not idle on the ground).
     pub flying: bool,
-    /// A loaded trajectory is being flown (it may tilt or loop on purpose).
-    pub in_trajectory: bool,
     /// Time since the ground station's last heartbeat [s].
     pub gcs_silence_s: Option<f32>,
     /// Age of the last fused position fix [s].
@@ -40,10 +38,14 @@ pub struct Observations {
     pub esc_silence_s: Option<f32>,
     /// The battery, once a reading arrived.
     pub battery: Option<BatteryLevel>,
-    /// Estimated tilt [rad].
-    pub tilt_rad: f32,
+    /// Angle between the estimated body z axis and the thrust direction the reference asks for
+    /// (world up when it asks for none) [rad]: a trajectory may loop, a flipped vehicle does
+    /// not follow it.
+    pub thrust_axis_error_rad: f32,
     /// Magnitude of the measured specific force [m/s²].
     pub specific_force_mps2: f32,
+    /// Estimated speed [m/s].
+    pub speed_mps: f32,
 }
 
 /// The latched conditions and the timers of the ones that must last (module docs).
@@ -89,7 +91,7 @@ impl FailsafeMonitor {
             }
             now.secs_since(*since.get_or_insert(now)) >= need_s
         };
-        let tilted = !o.in_trajectory && o.tilt_rad > c.flip_tilt_rad;
+        let tilted = o.thrust_axis_error_rad > c.flip_tilt_rad;
         let flipped = lasting(&mut self.tilted_since, o.flying && tilted, c.flip_time_s);
         let battery_value = o.battery.map_or(f32::INFINITY, |b| b.cell_voltage_v);
         let battery_low = o.battery.is_some_and(|b| {
@@ -129,10 +131,17 @@ impl FailsafeMonitor {
             ),
             (FailsafeKind::EscFeedbackLost, past(o.esc_silence_s, c.esc_timeout_s), FailsafeAction::Land),
             (FailsafeKind::BatteryLow, battery_low.then_some(battery_value), FailsafeAction::Land),
-            (FailsafeKind::Flip, flipped.then_some(o.tilt_rad.to_degrees()), FailsafeAction::Disarm),
+            (
+                FailsafeKind::Flip,
+                flipped.then_some(o.thrust_axis_error_rad.to_degrees()),
+                FailsafeAction::Disarm,
+            ),
             (
                 FailsafeKind::Crash,
-                (o.flying && o.specific_force_mps2 > c.crash_accel_mps2).then_some(o.specific_force_mps2),
+                (o.flying
+                    && o.specific_force_mps2 > c.crash_accel_mps2
+                    && o.speed_mps > c.crash_min_speed_mps)
+                    .then_some(o.specific_force_mps2),
                 FailsafeAction::Disarm,
             ),
         ];
@@ -237,12 +246,15 @@ mod tests {
     }
 
     #[test]
-    fn a_tilt_counts_as_a_flip_outside_a_trajectory_only() {
+    fn a_lasting_thrust_axis_error_is_a_flip_and_a_fast_impact_a_crash() {
         let c = FailsafeConfig::default();
-        let tilted = Observations { tilt_rad: 100f32.to_radians(), ..flying() };
+        let tilted = Observations { thrust_axis_error_rad: 100f32.to_radians(), ..flying() };
         let mut m = FailsafeMonitor::default();
-        let looping = Observations { in_trajectory: true, ..tilted };
-        assert!(run(&mut m, &c, &[(0.0, looping), (1.0, looping)]).is_empty(), "a Split-S is not a flip");
+        let brief = Observations { thrust_axis_error_rad: 0.2, ..tilted };
+        assert!(
+            run(&mut m, &c, &[(0.0, tilted), (0.2, tilted), (0.25, brief)]).is_empty(),
+            "0.25 s is not a flip"
+        );
         let got = run(&mut m, &c, &[(1.0, tilted), (1.2, tilted), (1.31, tilted)]);
         assert_eq!(got.len(), 1);
         assert_eq!(
@@ -250,8 +262,10 @@ mod tests {
             (FailsafeKind::Flip, FailsafeAction::Disarm, TimeUs(1_310_000))
         );
         let mut m = FailsafeMonitor::default();
-        let hit = Observations { specific_force_mps2: 200.0, ..flying() };
-        assert_eq!(run(&mut m, &c, &[(0.0, hit)])[0].kind, FailsafeKind::Crash);
+        let touchdown = Observations { specific_force_mps2: 200.0, speed_mps: 0.5, ..flying() };
+        assert!(run(&mut m, &c, &[(0.0, touchdown)]).is_empty(), "a landing's contact is not a crash");
+        let hit = Observations { speed_mps: 4.0, ..touchdown };
+        assert_eq!(run(&mut m, &c, &[(0.1, hit)])[0].kind, FailsafeKind::Crash);
     }
 
     #[test]
