@@ -5,6 +5,11 @@
 //! command it accepted with the first ACK and does not run it again. `IN_PROGRESS` ACKs extend the
 //! wait. A refusal comes with the vehicle's STATUSTEXT saying why, which is collected for
 //! [`TEXT_GRACE`](super::status_text::TEXT_GRACE) after the ACK.
+//!
+//! With a loss `p` each way an attempt (command out, ACK back) fails with probability
+//! `1 − (1 − p)²`, `0.51` at 30 %, so all [`COMMAND_ATTEMPTS`]` = 24` fail with probability
+//! `0.51^24 ≈ 10⁻⁷`; on a dead link the command ends with a timeout after `24 × 0.4 s = 9.6 s`.
+//! A clean link answers the first attempt, as before.
 
 use super::status_text::{Assembler, StatusText, collect_texts};
 use super::subscription::Filter;
@@ -15,8 +20,8 @@ use std::time::{Duration, Instant};
 
 /// Wait for an ACK before a retry.
 pub const COMMAND_TIMEOUT: Duration = Duration::from_millis(400);
-/// Sends of one command before giving up.
-pub const COMMAND_ATTEMPTS: u32 = 5;
+/// Sends of one command before giving up (module docs).
+pub const COMMAND_ATTEMPTS: u32 = 24;
 
 /// The vehicle's answer to a command.
 #[derive(Clone, Debug)]
@@ -119,6 +124,10 @@ impl VehicleClient {
                 }
             }
         }
-        Err(ClientError::Timeout { what: format!("{command:?}"), attempts: COMMAND_ATTEMPTS })
+        Err(ClientError::Timeout {
+            what: format!("{command:?}"),
+            attempts: COMMAND_ATTEMPTS,
+            waited: start.elapsed(),
+        })
     }
 }

@@ -21,12 +21,14 @@ pub enum ClientError {
         waited: Duration,
     },
     /// An exchange got no answer after every retry.
-    #[error("{what}: no answer from the vehicle after {attempts} attempts")]
+    #[error("{what}: no answer from the vehicle after {attempts} attempts in {:.1} s", waited.as_secs_f64())]
     Timeout {
         /// What was asked.
         what: String,
         /// How often.
         attempts: u32,
+        /// From the first send to giving up.
+        waited: Duration,
     },
     /// The vehicle answered something we cannot use.
     #[error("{0}")]

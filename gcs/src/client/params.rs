@@ -1,7 +1,7 @@
 //! The parameter protocol, ground side.
 //!
 //! **Download.** `PARAM_REQUEST_LIST`, then every `PARAM_VALUE` is kept by its index; a list that
-//! brings nothing within [`FIRST_VALUE_WAIT`] is asked for again (5 times). When the stream pauses
+//! brings nothing within [`FIRST_VALUE_WAIT`] is asked for again, [`LIST_REQUESTS`] times in all. When the stream pauses
 //! for [`LIST_GAP`] the indices still missing are asked for one by one with `PARAM_REQUEST_READ`,
 //! [`READS_IN_FLIGHT`] at a time, round after round, until all are in; a round that brings nothing
 //! new counts against [`DOWNLOAD_IDLE_ROUNDS`]. On a lossy link the
@@ -11,7 +11,17 @@
 //! it now holds: the new one when it accepted the set, the old one (plus a STATUSTEXT saying why)
 //! when it refused. No echo within [`SET_TIMEOUT`], or an echo of another value without a refusal
 //! (a late answer to something else), sends the set again, up to [`SET_ATTEMPTS`] times (a set is
-//! idempotent).
+//! idempotent). A read by name works the same way, up to [`READ_ATTEMPTS`] times.
+//!
+//! **Why so many attempts.** With a loss `p` in each direction, one attempt (request out, echo
+//! back) gets through with probability `(1 − p)²`, and all `N` attempts fail with probability
+//! `q = (1 − (1 − p)²)^N`. At `p = 0.3` one attempt fails with probability `0.51`, so `N = 24`
+//! gives `q = 0.51^24 ≈ 9.6·10⁻⁸`; at `p = 0.2`, `0.36^24 ≈ 2·10⁻¹¹` (the old `N = 5` failed one
+//! read in 166 there, and one in 29 at 30 %). A list request is lost with probability `p` (the
+//! vehicle then streams the whole table, of which at least one value comes back almost surely), so
+//! [`LIST_REQUESTS`]` = 16` requests all fail with probability `0.3^16 ≈ 4·10⁻⁹`. On a clean link
+//! the first attempt answers, so the extra attempts cost nothing there; on a dead link a read or
+//! set ends with a timeout after `N ×` [`SET_TIMEOUT`] `= 7.2 s`.
 
 use super::status_text::{Assembler, StatusText, collect_texts};
 use super::subscription::Filter;
@@ -35,8 +45,13 @@ pub const READS_IN_FLIGHT: usize = 16;
 pub const DOWNLOAD_IDLE_ROUNDS: u32 = 20;
 /// Wait for a set's echo before sending it again.
 pub const SET_TIMEOUT: Duration = Duration::from_millis(300);
-/// Sends of one set (or read) before giving up.
-pub const SET_ATTEMPTS: u32 = 5;
+/// Sends of one set before giving up (module docs: at 30 % loss each way all fail with
+/// probability `0.51^24 ≈ 10⁻⁷`).
+pub const SET_ATTEMPTS: u32 = 24;
+/// Sends of one read by name before giving up (as [`SET_ATTEMPTS`]).
+pub const READ_ATTEMPTS: u32 = 24;
+/// List requests sent before a download that got no value at all gives up.
+pub const LIST_REQUESTS: u32 = 16;
 
 /// One parameter as the vehicle reports it.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -129,6 +144,8 @@ impl VehicleClient {
         let mut from_list = 0;
         let mut reads_sent = 0;
         let mut idle_rounds = 0;
+        let mut list_requests = 1;
+        let started = tokio::time::Instant::now();
         let list = MavMessage::PARAM_REQUEST_LIST(PARAM_REQUEST_LIST_DATA {
             target_system: target.system,
             target_component: target.component,
@@ -153,11 +170,12 @@ impl VehicleClient {
         loop {
             let Some(n) = count else {
                 // Not a single value yet: ask for the list again.
-                idle_rounds += 1;
-                if idle_rounds > DOWNLOAD_IDLE_ROUNDS / 4 {
+                list_requests += 1;
+                if list_requests >= LIST_REQUESTS {
                     return Err(ClientError::Timeout {
                         what: "parameter list".into(),
-                        attempts: idle_rounds,
+                        attempts: list_requests,
+                        waited: started.elapsed(),
                     });
                 }
                 self.send(list.clone()).await?;
@@ -202,6 +220,7 @@ impl VehicleClient {
                     return Err(ClientError::Timeout {
                         what: format!("parameter download ({} of {n} values)", got.len()),
                         attempts: idle_rounds,
+                        waited: started.elapsed(),
                     });
                 }
             } else {
@@ -215,7 +234,8 @@ impl VehicleClient {
     pub async fn param_read(&self, name: &str) -> Result<ParamValue, ClientError> {
         let target = self.target()?;
         let mut sub = self.subscribe(Filter::Ids(vec![PARAM_VALUE_DATA::ID]), 256).await?;
-        for _ in 0..SET_ATTEMPTS {
+        let started = tokio::time::Instant::now();
+        for _ in 0..READ_ATTEMPTS {
             let read = MavMessage::PARAM_REQUEST_READ(PARAM_REQUEST_READ_DATA {
                 param_index: -1,
                 target_system: target.system,
@@ -232,7 +252,11 @@ impl VehicleClient {
                 }
             }
         }
-        Err(ClientError::Timeout { what: format!("read of {name}"), attempts: SET_ATTEMPTS })
+        Err(ClientError::Timeout {
+            what: format!("read of {name}"),
+            attempts: READ_ATTEMPTS,
+            waited: started.elapsed(),
+        })
     }
 
     /// Sets one parameter and waits for its echo (module docs).
@@ -247,6 +271,7 @@ impl VehicleClient {
         let mut sub = self.subscribe(Filter::Ids(ids), 256).await?;
         let mut texts = Assembler::default();
         let mut collected = Vec::new();
+        let started = tokio::time::Instant::now();
         for attempt in 0..SET_ATTEMPTS {
             let set = MavMessage::PARAM_SET(PARAM_SET_DATA {
                 param_value: value,
@@ -278,6 +303,10 @@ impl VehicleClient {
                 }
             }
         }
-        Err(ClientError::Timeout { what: format!("set of {name}"), attempts: SET_ATTEMPTS })
+        Err(ClientError::Timeout {
+            what: format!("set of {name}"),
+            attempts: SET_ATTEMPTS,
+            waited: started.elapsed(),
+        })
     }
 }

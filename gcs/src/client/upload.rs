@@ -145,6 +145,7 @@ impl VehicleClient {
                         return Err(ClientError::Timeout {
                             what: format!("trajectory upload (segment {highest} of {count})"),
                             attempts: stalled,
+                            waited: started.elapsed(),
                         });
                     }
                     resends += 1;

@@ -1,14 +1,17 @@
-//! `cyb-lossy-proxy`: a seeded lossy UDP proxy between a MAVLink vehicle and a ground station.
+//! `cyb-lossy-proxy`: a seeded lossy proxy between a MAVLink vehicle and a ground station.
 //!
-//! The vehicle's `udpout:` link targets `--vehicle-side`; the ground station listens (`udpin:`) at
-//! `--gcs`. Both directions are impaired with the same settings and separate seeded RNG streams;
-//! `cyb_tools::lossy` documents the model.
+//! Datagram mode (default): the vehicle's `udpout:` link targets `--vehicle-side`; the ground
+//! station listens (`udpin:`) at `--gcs`. Stream mode (`--stream`): the ground station connects
+//! (`tcpout:`) to `--listen`, and the proxy connects to the vehicle's `tcpin:` server at
+//! `--vehicle`, one client at a time. Both directions are impaired with the same settings and
+//! separate seeded RNG streams; `cyb_tools::lossy` documents the model.
 //!
 //! Output: on start, one line on stdout with the bound ports,
-//! `cyb-lossy-proxy: vehicle-side ADDR gcs-side ADDR -> GCS_ADDR`; on exit (after `--duration-s`,
+//! `cyb-lossy-proxy: vehicle-side ADDR gcs-side ADDR -> GCS_ADDR` (datagrams) or
+//! `cyb-lossy-proxy: stream listen ADDR -> VEHICLE_ADDR`; on exit (after `--duration-s`,
 //! or on SIGTERM/SIGINT) one counter line per direction on stdout,
 //! `cyb-lossy-proxy: vehicle->gcs received=N dropped=N duplicated=N reordered=N delivered=N
-//! queue_full=N undeliverable=N pending=N`, then `gcs->vehicle`. `--stats-every-s` prints the
+//! queue_full=N undeliverable=N pending=N corrupted=N bits_flipped=N`, then `gcs->vehicle`. `--stats-every-s` prints the
 //! same lines on stderr periodically. Bad flags exit with code 2, a failure to bind with code 1.
 
 use clap::Parser;
@@ -16,7 +19,8 @@ use cyb_tools::lossy::config::{
     parse_milliseconds, parse_positive_seconds, parse_probability, parse_seconds,
 };
 use cyb_tools::lossy::{
-    Direction, DirectionCounters, ImpairmentConfig, Proxy, ProxyAddrs, ProxyConfig, shutdown,
+    Direction, DirectionCounters, ImpairmentConfig, Proxy, ProxyAddrs, ProxyConfig, RunningProxy,
+    StreamProxy, StreamProxyConfig, shutdown,
 };
 use std::io::Write;
 use std::net::SocketAddr;
@@ -31,9 +35,27 @@ const MAIN_POLL: Duration = Duration::from_millis(50);
 #[command(
     name = "cyb-lossy-proxy",
     allow_negative_numbers = true,
-    about = "Seeded lossy UDP proxy for MAVLink link tests: drop, duplicate, delay, jitter and reorder"
+    about = "Seeded lossy UDP or TCP-stream proxy for MAVLink link tests: drop, duplicate, delay, jitter, \
+             reorder and bit flips"
 )]
 struct Args {
+    /// Proxy a TCP byte stream (serial-like) instead of UDP datagrams: listen for the ground
+    /// station at --listen and connect to the vehicle's tcpin: server at --vehicle.
+    #[arg(long)]
+    stream: bool,
+    /// Stream mode: where the ground station's `tcpout:` link connects (port 0: any).
+    #[arg(long, value_name = "ADDR", default_value = "127.0.0.1:0", requires = "stream")]
+    listen: SocketAddr,
+    /// Stream mode: the vehicle's TCP server (`cyb-sitl run --link tcpin:ADDR`).
+    #[arg(long, value_name = "ADDR", required_if_eq("stream", "true"), requires = "stream")]
+    vehicle: Option<SocketAddr>,
+    /// Stream mode: cut what each read returns into chunks of at most N bytes, the unit of drop,
+    /// duplicate and reorder (0: each read is one chunk).
+    #[arg(long, value_name = "N", default_value_t = 0, requires = "stream")]
+    max_chunk_bytes: usize,
+    /// Probability in [0, 1] that a byte has one of its bits inverted (bit error rate: P / 8).
+    #[arg(long, value_name = "P", default_value_t = 0.0, value_parser = parse_probability)]
+    bit_flip: f64,
     /// Address of the vehicle-side socket, which the vehicle's `udpout:` link targets (port 0: any).
     #[arg(long, value_name = "ADDR", default_value = "127.0.0.1:0")]
     vehicle_side: SocketAddr,
@@ -73,20 +95,51 @@ struct Args {
 }
 
 impl Args {
+    fn impairment(&self) -> ImpairmentConfig {
+        ImpairmentConfig {
+            drop_p: self.drop,
+            duplicate_p: self.duplicate,
+            reorder_p: self.reorder,
+            reorder_ms: self.reorder_ms,
+            delay_ms: self.delay_ms,
+            jitter_ms: self.jitter_ms,
+            bit_flip_p: self.bit_flip,
+        }
+    }
+
     fn proxy_config(&self) -> ProxyConfig {
         ProxyConfig {
             vehicle_side: self.vehicle_side,
             gcs_side_bind: self.gcs_side_bind,
             gcs: self.gcs,
-            impairment: ImpairmentConfig {
-                drop_p: self.drop,
-                duplicate_p: self.duplicate,
-                reorder_p: self.reorder,
-                reorder_ms: self.reorder_ms,
-                delay_ms: self.delay_ms,
-                jitter_ms: self.jitter_ms,
-            },
+            impairment: self.impairment(),
             seed: self.seed,
+        }
+    }
+
+    fn stream_config(&self, vehicle: SocketAddr) -> StreamProxyConfig {
+        StreamProxyConfig {
+            listen: self.listen,
+            vehicle,
+            max_chunk_bytes: self.max_chunk_bytes,
+            impairment: self.impairment(),
+            seed: self.seed,
+        }
+    }
+
+    /// Binds and starts the proxy the flags ask for; returns it with its start line.
+    fn start(&self) -> Result<(RunningProxy, String), cyb_tools::lossy::ProxyError> {
+        match (self.stream, self.vehicle) {
+            (true, Some(vehicle)) => {
+                let proxy = StreamProxy::bind(&self.stream_config(vehicle))?;
+                let line = format!("cyb-lossy-proxy: stream listen {} -> {vehicle}", proxy.listen_addr()?);
+                Ok((proxy.start()?, line))
+            }
+            _ => {
+                let proxy = Proxy::bind(&self.proxy_config())?;
+                let line = start_line(&proxy.addrs());
+                Ok((proxy.start()?, line))
+            }
         }
     }
 }
@@ -117,27 +170,21 @@ fn start_line(addrs: &ProxyAddrs) -> String {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let proxy = match Proxy::bind(&args.proxy_config()) {
-        Ok(proxy) => proxy,
-        Err(e) => {
-            eprintln!("cyb-lossy-proxy: {e}");
-            return ExitCode::FAILURE;
-        }
-    };
     if !shutdown::stop_on_termination_signals() {
         eprintln!(
             "cyb-lossy-proxy: cannot catch SIGTERM/SIGINT; counters are printed only after --duration-s"
         );
     }
-    let addrs = proxy.addrs();
-    let running = match proxy.start() {
-        Ok(running) => running,
+    let running = match args.start() {
+        Ok((running, line)) => {
+            emit(std::io::stdout().lock(), &[line]);
+            running
+        }
         Err(e) => {
             eprintln!("cyb-lossy-proxy: {e}");
             return ExitCode::FAILURE;
         }
     };
-    emit(std::io::stdout().lock(), &[start_line(&addrs)]);
 
     let start = Instant::now();
     let deadline = after(start, args.duration_s);

@@ -62,7 +62,7 @@ impl Allowed {
     }
 }
 
-/// Clap value parser for `--drop`, `--duplicate` and `--reorder`.
+/// Clap value parser for `--drop`, `--duplicate`, `--reorder` and `--bit-flip`.
 pub fn parse_probability(text: &str) -> Result<f64, String> {
     Allowed::Probability.parse(text)
 }
@@ -117,6 +117,9 @@ pub struct ImpairmentConfig {
     pub delay_ms: f64,
     /// Upper bound of the uniform extra delay drawn per copy, in `[0, jitter_ms)` [ms] (`--jitter-ms`).
     pub jitter_ms: f64,
+    /// Probability in `[0, 1]` that a byte gets one of its bits inverted (`--bit-flip`; the bit
+    /// error rate is a eighth of it).
+    pub bit_flip_p: f64,
 }
 
 impl ImpairmentConfig {
@@ -128,6 +131,7 @@ impl ImpairmentConfig {
         reorder_ms: 20.0,
         delay_ms: 0.0,
         jitter_ms: 0.0,
+        bit_flip_p: 0.0,
     };
 
     /// Checks every field against its flag's range; the first bad one is the error.
@@ -138,6 +142,7 @@ impl ImpairmentConfig {
         Allowed::Milliseconds.check("--reorder-ms", self.reorder_ms)?;
         Allowed::Milliseconds.check("--delay-ms", self.delay_ms)?;
         Allowed::Milliseconds.check("--jitter-ms", self.jitter_ms)?;
+        Allowed::Probability.check("--bit-flip", self.bit_flip_p)?;
         Ok(())
     }
 }
@@ -187,5 +192,7 @@ mod tests {
         assert!(text.contains("--duplicate 2") && text.contains("[0, 1]"), "{text}");
         let bad = ImpairmentConfig { delay_ms: -3.0, ..ImpairmentConfig::NONE };
         assert_eq!(bad.validate().unwrap_err().flag, "--delay-ms");
+        let bad = ImpairmentConfig { bit_flip_p: 1.5, ..ImpairmentConfig::NONE };
+        assert_eq!(bad.validate().unwrap_err().flag, "--bit-flip");
     }
 }

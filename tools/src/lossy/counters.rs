@@ -5,8 +5,10 @@
 //!
 //! `received − dropped + duplicated = delivered + queue_full + undeliverable + pending`
 //!
-//! ([`DirectionCounters::is_balanced`]).
+//! ([`DirectionCounters::is_balanced`]). Bit flips are counted apart: `corrupted` datagrams (or
+//! stream chunks) not dropped that had at least one bit flipped, and the `bits_flipped` in them.
 
+use super::bit_flip::Corruption;
 use super::direction::Direction;
 use super::impairment::Fate;
 
@@ -29,17 +31,23 @@ pub struct DirectionCounters {
     pub undeliverable: u64,
     /// Copies still queued when the snapshot was taken.
     pub pending: u64,
+    /// Datagrams (or chunks) not dropped with at least one bit flipped.
+    pub corrupted: u64,
+    /// Bits flipped in those.
+    pub bits_flipped: u64,
 }
 
 impl DirectionCounters {
-    /// Counts one received datagram and the decision taken for it.
-    pub fn record(&mut self, fate: &Fate) {
+    /// Counts one received datagram, its bit flips and the decision taken for it.
+    pub fn record(&mut self, fate: &Fate, corruption: Corruption) {
         self.received += 1;
         match *fate {
             Fate::Dropped => self.dropped += 1,
             Fate::Delivered { duplicate_due, held_back, .. } => {
                 self.duplicated += u64::from(duplicate_due.is_some());
                 self.reordered += u64::from(held_back);
+                self.corrupted += u64::from(corruption.any());
+                self.bits_flipped += u64::from(corruption.bits_flipped);
             }
         }
     }
@@ -51,11 +59,12 @@ impl DirectionCounters {
     }
 
     /// The printed line, e.g. `cyb-lossy-proxy: vehicle->gcs received=10 dropped=2 duplicated=1
-    /// reordered=0 delivered=9 queue_full=0 undeliverable=0 pending=0` (one line).
+    /// reordered=0 delivered=9 queue_full=0 undeliverable=0 pending=0 corrupted=0 bits_flipped=0`
+    /// (one line).
     pub fn line(&self, direction: Direction) -> String {
         format!(
             "cyb-lossy-proxy: {} received={} dropped={} duplicated={} reordered={} delivered={} queue_full={} \
-             undeliverable={} pending={}",
+             undeliverable={} pending={} corrupted={} bits_flipped={}",
             direction.label(),
             self.received,
             self.dropped,
@@ -64,7 +73,9 @@ impl DirectionCounters {
             self.delivered,
             self.queue_full,
             self.undeliverable,
-            self.pending
+            self.pending,
+            self.corrupted,
+            self.bits_flipped
         )
     }
 }
@@ -85,11 +96,13 @@ mod tests {
             queue_full: 0,
             undeliverable: 1,
             pending: 0,
+            corrupted: 2,
+            bits_flipped: 3,
         };
         assert_eq!(
             c.line(Direction::GcsToVehicle),
             "cyb-lossy-proxy: gcs->vehicle received=10 dropped=2 duplicated=1 reordered=3 delivered=8 \
-             queue_full=0 undeliverable=1 pending=0"
+             queue_full=0 undeliverable=1 pending=0 corrupted=2 bits_flipped=3"
         );
         assert!(c.is_balanced());
         assert!(!DirectionCounters { pending: 1, ..c }.is_balanced());
@@ -98,11 +111,13 @@ mod tests {
     #[test]
     fn recording_counts_the_fate() {
         let mut c = DirectionCounters::default();
-        c.record(&Fate::Dropped);
+        let flipped = Corruption { bits_flipped: 2 };
+        c.record(&Fate::Dropped, flipped);
         let due = Duration::from_millis(1);
-        c.record(&Fate::Delivered { due, duplicate_due: Some(due), held_back: true });
-        c.record(&Fate::Delivered { due, duplicate_due: None, held_back: false });
+        c.record(&Fate::Delivered { due, duplicate_due: Some(due), held_back: true }, flipped);
+        c.record(&Fate::Delivered { due, duplicate_due: None, held_back: false }, Corruption::default());
         assert_eq!((c.received, c.dropped, c.duplicated, c.reordered), (3, 1, 1, 1));
+        assert_eq!((c.corrupted, c.bits_flipped), (1, 2), "a dropped datagram's flips do not count");
         assert!(!c.is_balanced(), "three copies are not accounted for yet");
         c.pending = 3;
         assert!(c.is_balanced());

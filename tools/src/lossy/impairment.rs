@@ -16,7 +16,11 @@
 //! A copy is due at `t_rx + delay + jitter_ms · u_jitter + (held back ? reorder_ms : 0)`. The
 //! hold-back applies to both copies of a held-back datagram. A probability of 0 never fires and 1
 //! always does (`u < 1` always holds).
+//!
+//! [`Impairment::corrupt`] applies the direction's bit flips ([`super::bit_flip`]) from a third,
+//! separate RNG stream, before the decision.
 
+use super::bit_flip::{BitFlips, Corruption};
 use super::config::{Allowed, ConfigError, ImpairmentConfig};
 use super::direction::Direction;
 use rand::{Rng, SeedableRng};
@@ -60,13 +64,15 @@ pub struct Impairment {
     hold_back: Duration,
     jitter_max_s: f64,
     rng: Pcg64,
+    bit_flips: BitFlips,
 }
 
 impl Impairment {
     /// The impairment of `direction` for `seed`, after checking `config`.
     ///
     /// Both directions start from the same seed but get different PCG-64 states and stream
-    /// numbers, so their decisions are independent and each is reproducible on its own.
+    /// numbers, so their decisions are independent and each is reproducible on its own; the bit
+    /// flips of each direction have a stream of their own too.
     pub fn new(config: &ImpairmentConfig, seed: u64, direction: Direction) -> Result<Self, ConfigError> {
         config.validate()?;
         Ok(Impairment {
@@ -76,8 +82,14 @@ impl Impairment {
             delay: milliseconds("--delay-ms", config.delay_ms)?,
             hold_back: milliseconds("--reorder-ms", config.reorder_ms)?,
             jitter_max_s: config.jitter_ms * 1e-3,
-            rng: direction_rng(seed, direction),
+            rng: direction_rng(seed, direction, Purpose::Fate),
+            bit_flips: BitFlips::new(config.bit_flip_p, direction_rng(seed, direction, Purpose::BitFlips)),
         })
+    }
+
+    /// Flips bits of `bytes`, just received, in place ([`super::bit_flip`]).
+    pub fn corrupt(&mut self, bytes: &mut [u8]) -> Corruption {
+        self.bit_flips.corrupt(bytes)
     }
 
     /// The fate of a datagram received at `received_at` (since the proxy started).
@@ -115,12 +127,22 @@ fn milliseconds(flag: &'static str, ms: f64) -> Result<Duration, ConfigError> {
     })
 }
 
-/// The RNG of one direction: a seeder PCG-64 from `seed` draws one 128-bit state per direction,
-/// and the direction's index is its PCG stream number.
-fn direction_rng(seed: u64, direction: Direction) -> Pcg64 {
+/// What an RNG stream decides.
+#[derive(Clone, Copy, Debug)]
+enum Purpose {
+    /// The five draws per datagram.
+    Fate,
+    /// The bit flips.
+    BitFlips,
+}
+
+/// An RNG of one direction: a seeder PCG-64 from `seed` draws one 128-bit state per direction and
+/// purpose (fates first, then bit flips), and `2 · purpose + direction` is its PCG stream number.
+fn direction_rng(seed: u64, direction: Direction, purpose: Purpose) -> Pcg64 {
     let mut seeder = Pcg64::seed_from_u64(seed);
-    let states: [u128; 2] = [seeder.random(), seeder.random()];
-    Pcg64::new(states[direction.index()], direction.index() as u128)
+    let states: [u128; 4] = [seeder.random(), seeder.random(), seeder.random(), seeder.random()];
+    let slot = 2 * purpose as usize + direction.index();
+    Pcg64::new(states[slot], slot as u128)
 }
 
 #[cfg(test)]
@@ -196,6 +218,22 @@ mod tests {
             }
         }
         assert!(survivors > 300 && survivors < 700, "{survivors}");
+    }
+
+    #[test]
+    fn bit_flips_do_not_shift_the_fate_draws() {
+        let clean = ImpairmentConfig { jitter_ms: 5.0, ..config(0.3, 0.1, 0.1) };
+        let noisy = ImpairmentConfig { bit_flip_p: 0.2, ..clean };
+        let (mut a, mut b) = (impairment(&clean, 4), impairment(&noisy, 4));
+        let mut flipped = 0;
+        for i in 0..2_000 {
+            let mut bytes = [0_u8; 32];
+            assert!(!a.corrupt(&mut bytes).any());
+            flipped += b.corrupt(&mut bytes).bits_flipped;
+            assert_eq!(a.decide(arrival(i)), b.decide(arrival(i)));
+        }
+        // 64 000 bytes at 0.2: mean 12 800.
+        assert!((12_000..13_600).contains(&flipped), "{flipped}");
     }
 
     #[test]

@@ -48,14 +48,18 @@ impl Link {
         Link { state: Mutex::new(state), wake: Condvar::new() }
     }
 
-    /// Decides the fate of `datagram`, received at `received_at` (since the proxy started), and
-    /// queues its copies, unaltered.
+    /// Flips bits of `datagram` (a datagram, or a chunk of a stream), received at `received_at`
+    /// (since the proxy started), decides its fate and queues its copies.
     pub fn accept(&self, datagram: &[u8], received_at: Duration) {
+        let mut bytes = datagram.to_vec();
         let mut state = self.lock();
+        let corruption = state.impairment.corrupt(&mut bytes);
         let fate = state.impairment.decide(received_at);
-        state.counters.record(&fate);
-        for due in fate.copies() {
-            if state.queue.try_push(due, datagram.to_vec()).is_err() {
+        state.counters.record(&fate, corruption);
+        let copies = fate.copies().count();
+        for (k, due) in fate.copies().enumerate() {
+            let copy = if k + 1 == copies { std::mem::take(&mut bytes) } else { bytes.clone() };
+            if state.queue.try_push(due, copy).is_err() {
                 state.counters.queue_full += 1;
             }
         }
@@ -78,6 +82,14 @@ impl Link {
             }
             let wait = state.queue.next_due().map_or(IDLE_WAIT, |due| due.saturating_sub(now)).min(IDLE_WAIT);
             state = self.wake.wait_timeout(state, wait).unwrap_or_else(PoisonError::into_inner).0;
+        }
+    }
+
+    /// Gives up the copies still queued (their connection closed), counting them undeliverable.
+    pub fn discard_pending(&self) {
+        let mut state = self.lock();
+        while state.queue.pop_due(Duration::MAX).is_some() {
+            state.counters.undeliverable += 1;
         }
     }
 
@@ -145,6 +157,33 @@ mod tests {
         }
         let c = l.snapshot();
         assert_eq!((c.received, c.delivered, c.pending), (2, 2, 0));
+        assert!(c.is_balanced());
+    }
+
+    #[test]
+    fn bit_flips_alter_the_delivered_bytes_and_are_counted() {
+        let l = link(ImpairmentConfig { bit_flip_p: 0.5, ..ImpairmentConfig::NONE });
+        let epoch = Instant::now();
+        let sent_bytes = vec![0_u8; 400];
+        l.accept(&sent_bytes, epoch.elapsed());
+        l.accept(&[], epoch.elapsed());
+        let sent = deliver_for(&l, epoch, Duration::from_millis(100));
+        assert_eq!(sent.len(), 2);
+        let ones: u32 = sent[0].0.iter().map(|b| b.count_ones()).sum();
+        let c = l.snapshot();
+        assert_eq!((c.corrupted, c.bits_flipped), (1, u64::from(ones)), "{c:?}");
+        assert!((150..250).contains(&ones), "about half the bytes flip one bit: {ones}");
+        assert!(c.is_balanced());
+    }
+
+    #[test]
+    fn discarded_copies_count_as_undeliverable() {
+        let l = link(ImpairmentConfig { delay_ms: 60_000.0, ..ImpairmentConfig::NONE });
+        l.accept(b"a", Duration::ZERO);
+        l.accept(b"b", Duration::ZERO);
+        l.discard_pending();
+        let c = l.snapshot();
+        assert_eq!((c.pending, c.undeliverable), (0, 2));
         assert!(c.is_balanced());
     }
 

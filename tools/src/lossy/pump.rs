@@ -149,11 +149,7 @@ impl Proxy {
     pub fn start(self) -> Result<RunningProxy, ProxyError> {
         let epoch = Instant::now();
         let vehicle: Arc<Mutex<Option<SocketAddr>>> = Arc::new(Mutex::new(None));
-        let mut running = RunningProxy {
-            stop: Arc::new(AtomicBool::new(false)),
-            links: self.links.clone(),
-            threads: Vec::new(),
-        };
+        let mut running = RunningProxy::new(self.links.clone());
         let [to_gcs, to_vehicle] = self.links;
 
         let (socket, link, vehicle_rx) =
@@ -189,7 +185,7 @@ fn learn_vehicle(vehicle: &Mutex<Option<SocketAddr>>, from: SocketAddr) {
 }
 
 /// Whether `send` handed the datagram to the kernel, retrying it if a signal interrupted it.
-fn sent(mut send: impl FnMut() -> io::Result<usize>) -> bool {
+pub(super) fn sent(mut send: impl FnMut() -> io::Result<usize>) -> bool {
     loop {
         match send() {
             Err(e) if e.kind() == ErrorKind::Interrupted => continue,
@@ -243,6 +239,11 @@ pub struct RunningProxy {
 }
 
 impl RunningProxy {
+    /// A proxy with no threads yet over `links`, in [`Direction::BOTH`] order.
+    pub(super) fn new(links: [Arc<Link>; 2]) -> Self {
+        RunningProxy { stop: Arc::new(AtomicBool::new(false)), links, threads: Vec::new() }
+    }
+
     /// The counters of both directions so far, in [`Direction::BOTH`] order.
     pub fn counters(&self) -> [DirectionCounters; 2] {
         [self.links[0].snapshot(), self.links[1].snapshot()]
@@ -254,7 +255,8 @@ impl RunningProxy {
         self.counters()
     }
 
-    fn spawn(
+    /// Starts a thread named `name` running `body` with the stop flag.
+    pub(super) fn spawn(
         &mut self,
         name: &str,
         body: impl FnOnce(&AtomicBool) + Send + 'static,

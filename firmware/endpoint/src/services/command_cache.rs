@@ -10,8 +10,10 @@
 use cyb_core::time::TimeUs;
 use cyb_protocol::dialect::{MavCmd, MavResult};
 
-/// How long an executed command is remembered [µs].
-pub const REPEAT_WINDOW_US: u64 = 3_000_000;
+/// How long an executed command is remembered [µs]: longer than the ground station's whole retry
+/// span (24 attempts × 0.4 s = 9.6 s, `cyb` `client::commands`), so a retry whose ACK was lost
+/// until the last attempt is still answered rather than run again.
+pub const REPEAT_WINDOW_US: u64 = 10_000_000;
 const SLOTS: usize = 8;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
