@@ -82,6 +82,7 @@ fn parse_counters(line: &str, label: &str) -> Counters {
             "undeliverable" => c.undeliverable = value,
             "pending" => c.pending = value,
             "queue_full" => assert_eq!(value, 0, "{line}"),
+            "corrupted" | "bits_flipped" => assert_eq!(value, 0, "no --bit-flip, no flips: {line}"),
             _ => panic!("unknown counter {key} in {line}"),
         }
     }
