@@ -1,6 +1,12 @@
 """The ground station through a lossy UDP link (tools' cyb-lossy-proxy: 20 % drop, 5 % duplication
 and some reordering, both ways, seeded): a full parameter download and a 60-segment upload must end
-exactly as they do on a clean link to the same vehicle."""
+exactly as they do on a clean link to the same vehicle.
+
+The upload first reads the vehicle's limits by name (TRJ_MAX_TILT and others). One read (request out,
+answer back) gets through with probability 0.8² = 0.64; the client tries 24 times, so a read fails
+with probability 0.36^24 ≈ 2e-11 here (and 0.51^24 ≈ 1e-7 at 30 % loss, test_link_faults.py). With
+the 5 attempts it used to make, 0.36^5 ≈ 0.6 % per read, which is how this test failed about one
+run in 20 over its few reads."""
 
 import subprocess
 

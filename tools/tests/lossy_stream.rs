@@ -34,8 +34,11 @@ fn start(vehicle: SocketAddr, extra: &[&str]) -> Running {
     Running { child, out, listen: words[3].parse().unwrap() }
 }
 
+/// The fields of one counter line, e.g. `("dropped", 12)`.
+type Fields = Vec<(String, u64)>;
+
 /// Stops the proxy; returns the counter lines' fields for (vehicle→gcs, gcs→vehicle).
-fn stop(mut r: Running) -> [Vec<(String, u64)>; 2] {
+fn stop(mut r: Running) -> [Fields; 2] {
     let status = Command::new("kill").args(["-TERM", &r.child.id().to_string()]).status().unwrap();
     assert!(status.success());
     assert!(r.child.wait().unwrap().success());
@@ -56,13 +59,13 @@ fn stop(mut r: Running) -> [Vec<(String, u64)>; 2] {
     })
 }
 
-fn get(fields: &[(String, u64)], key: &str) -> u64 {
+fn get(fields: &Fields, key: &str) -> u64 {
     fields.iter().find(|(k, _)| k == key).map(|(_, v)| *v).unwrap_or_else(|| panic!("no {key}"))
 }
 
 /// Sends `BYTES` bytes from the ground station through the proxy (paced) and returns what the
 /// vehicle received until the ground station closed, plus the sent bytes.
-fn pass_through(extra: &[&str]) -> (Vec<u8>, Vec<u8>, [Vec<(String, u64)>; 2]) {
+fn pass_through(extra: &[&str]) -> (Vec<u8>, Vec<u8>, [Fields; 2]) {
     let vehicle = TcpListener::bind("127.0.0.1:0").unwrap();
     let proxy = start(vehicle.local_addr().unwrap(), extra);
     let mut gcs = TcpStream::connect(proxy.listen).unwrap();
