@@ -16,10 +16,12 @@ One vehicle, heard on a clean UDP link (the reference) and through the proxy, ei
 - A link cut mid-upload (the proxy killed): the upload ends with a timeout, and the vehicle keeps
   the trajectory it had, whole, and takes a new upload at once.
 
-Each test prints its rows of the figures table in docs/link.md (pytest -s shows them).
+Each test prints its rows of the figures table in docs/link.md, and the module the whole table
+(pytest -s shows them).
 """
 
 import os
+import re
 import signal
 import subprocess
 import time
@@ -57,6 +59,16 @@ class Proxy:
             direction, *fields = line.removeprefix("cyb-lossy-proxy: ").split()
             counters[direction] = {k: int(v) for k, v in (f.split("=") for f in fields)}
         return counters
+
+
+@pytest.fixture(scope="module", autouse=True)
+def figures_table():
+    """After the module: the rows gathered by the tests, as docs/link.md shows them."""
+    yield
+    if FIGURES:
+        print("\n| link | impairment | operation | attempts / retries | time [s] | result |")
+        print("|---|---|---|---|---:|---|")
+        print("\n".join(FIGURES))
 
 
 @pytest.fixture(scope="module")
@@ -205,12 +217,50 @@ def test_an_upload_cut_by_the_link_leaves_the_old_trajectory(vehicle, tmp_path):
     assert status(clean)["trajectory"]["crc32"] == b["crc32"]
 
 
-def test_zz_print_the_figures_table():
-    """Runs last (by name): the rows gathered above, as docs/link.md shows them."""
-    if FIGURES:
-        print("\n| link | impairment | operation | attempts / retries | time [s] | result |")
-        print("|---|---|---|---|---:|---|")
-        print("\n".join(FIGURES))
-    if os.environ.get("CYB_LINK_FIGURES"):
-        with open(os.environ["CYB_LINK_FIGURES"], "w") as f:
-            f.write("\n".join(FIGURES) + "\n")
+LOAD = {"MIS_TAKEOFF_SPD": 0.8, "MIS_LAND_SPD": 0.6, "MIS_TRANSFER_SPD": 1.2, "MIS_START_TOL": 0.35,
+        "TRJ_THRUST_FRAC": 0.85, "FS_EST_TIMEOUT": 0.2, "FS_LINK_TIMEOUT": 6.0, "TRJ_RATE_FRAC": 1.5}
+
+
+def test_a_params_load_cut_by_the_link_says_exactly_what_the_vehicle_holds(vehicle, tmp_path):
+    """A load is written one PARAM_SET at a time, so a cut leaves some values new: the error must
+    name them, and the vehicle must hold exactly the file's values of those and its old ones of
+    the rest (one, whose echo was lost, may be either)."""
+    clean = vehicle["clean"]
+    old = {p["name"]: p["value"] for p in cyb(clean, "params", "list", "--json", check=0).json()["params"]}
+    assert all(abs(old[k] - v) > 1e-3 for k, v in LOAD.items()), "the file must change every value"
+    f = tmp_path / "load.toml"
+    f.write_text("".join(f"{k} = {v}\n" for k, v in LOAD.items()))
+    # 150 ms each way, nothing lost: every set takes 0.3 s, so the cut lands part way.
+    proxy, link = start_proxy(vehicle, "datagram", "--delay-ms", "150", seed=3)
+    t0 = time.monotonic()
+    load = subprocess.Popen([str(ROOT / "target" / "release" / "cyb"), "--link", link, "params", "load", str(f)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while True:
+        assert time.monotonic() < deadline and load.poll() is None, "the load ended before the cut"
+        now = {p["name"]: p["value"] for p in cyb(clean, "params", "get", *LOAD, "--json", check=0).json()["params"]}
+        # Two values new on the vehicle: the first one's echo is in, the load is part way.
+        if sum(abs(now[k] - old[k]) > 1e-6 for k in LOAD) >= 2:
+            break
+    proxy.stop()
+    out, err = load.communicate(timeout=30)
+    elapsed = time.monotonic() - t0
+    assert load.returncode == 3, (out, err)
+    m = re.search(r"holds the file's values of (.*) \((\d+) of (\d+)\) and may hold the file's value of (\S+) "
+                  r"\(its echo was lost\) but its old values of the rest: (.*)\. Load the file again", err)
+    assert m, err
+    written = [] if m[1] == "none" else m[1].split(", ")
+    rest = [] if m[5] == "none" else m[5].split(", ")
+    unsure = m[4]
+    assert sorted(written + [unsure] + rest) == sorted(LOAD), err
+    assert written and rest, f"cut too early or too late to test a mix: {err}"
+    now = {p["name"]: p["value"] for p in cyb(clean, "params", "get", *LOAD, "--json", check=0).json()["params"]}
+    for k in written:
+        assert abs(now[k] - LOAD[k]) < 1e-6, (k, now[k])
+    for k in rest:
+        assert now[k] == old[k], (k, now[k], old[k])
+    record("datagram", "cut mid-load", f"params load ({len(LOAD)} values)", f"{len(written)} written", elapsed,
+           "timeout; the error names what the vehicle holds")
+    # Loading again on a working link finishes it.
+    cyb(clean, "params", "load", str(f), check=0)
+    assert cyb(clean, "params", "diff", str(f), "--json", check=0).json()["differences"] == []

@@ -147,6 +147,29 @@ async fn set(g: &Global, out: &Output, name: &str, value: &str) -> CliResult {
     Ok(())
 }
 
+/// A load that stopped part way (the link failed): what the vehicle now holds, value by value,
+/// so nothing is left unknown. `rest` starts with the value whose set failed.
+fn load_cut(
+    path: &Path,
+    written: &[&str],
+    rest: &[file::ParamEntry],
+    err: &crate::client::ClientError,
+) -> CliError {
+    let rest: Vec<&str> = rest.iter().map(|e| e.id.name()).collect();
+    let list = |names: &[&str]| if names.is_empty() { "none".to_string() } else { names.join(", ") };
+    CliError::link(format!(
+        "{}: the load stopped part way: {err}. The vehicle holds the file's values of {} ({} of {}) \
+         and may hold the file's value of {} (its echo was lost) but its old values of the rest: {}. \
+         Load the file again to finish, or `cyb params diff` it to see",
+        path.display(),
+        list(written),
+        written.len(),
+        written.len() + rest.len(),
+        rest.first().copied().unwrap_or("none"),
+        list(rest.get(1..).unwrap_or_default()),
+    ))
+}
+
 fn read_file(path: &Path) -> CliResult<String> {
     std::fs::read_to_string(path).map_err(|e| CliError::input(format!("{}: {e}", path.display())))
 }
@@ -244,9 +267,12 @@ async fn load(g: &Global, out: &Output, path: &Path, partial: bool, dry_run: boo
     let mut refused = Vec::new();
     if !dry_run {
         let bar = out.bar(order.len() as u64, "writing");
-        for e in &order {
+        for (k, e) in order.iter().enumerate() {
             let meta = e.id.meta();
-            let r = client.param_set(meta.name, e.value, wire_type(meta.ty.is_integer())).await?;
+            let r = match client.param_set(meta.name, e.value, wire_type(meta.ty.is_integer())).await {
+                Ok(r) => r,
+                Err(err) => return Err(load_cut(path, &written, &order[k..], &err)),
+            };
             if r.accepted {
                 written.push(meta.name);
             } else {
