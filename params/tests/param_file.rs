@@ -71,7 +71,9 @@ impl Xorshift {
 /// zero (`[min, 0]`, the fence's west and south faces) is drawn as its mirror and negated.
 fn random_value(rng: &mut Xorshift, m: &ParamMeta) -> f32 {
     if m.max <= 0.0 && m.min < 0.0 {
-        let mirror = ParamMeta { min: -m.max, max: -m.min, ..*m };
+        // `-0.0` would sort above every positive bit pattern.
+        let min = if m.max == 0.0 { 0.0 } else { -m.max };
+        let mirror = ParamMeta { min, max: -m.min, ..*m };
         return -random_value(rng, &mirror);
     }
     if m.ty.is_integer() {
