@@ -250,6 +250,21 @@ impl Encoder {
         raw.serialize_message(header, message);
         raw
     }
+
+    /// As [`Encoder::encode`], signed with `key` on `link_id` at `timestamp_10us`
+    /// ([`crate::signing`]; the caller's [`crate::signing::SigningClock`] keeps it increasing).
+    pub fn encode_signed(
+        &mut self,
+        message: &MavMessage,
+        key: &crate::signing::SecretKey,
+        link_id: u8,
+        timestamp_10us: u64,
+    ) -> MAVLinkV2MessageRaw {
+        let mut raw = self.encode(message);
+        let extra_crc = MavMessage::extra_crc(message.message_id());
+        crate::signing::sign(&mut raw, extra_crc, key, link_id, timestamp_10us);
+        raw
+    }
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@
 //! - [`framing`]: a sans-IO receive buffer (bytes in, messages out) and the encoder, for the firmware
 //!   and the ground station alike.
 //! - [`ned`]: the one place where the core's ENU/FLU meets MAVLink's NED/FRD.
+//! - [`signing`]: MAVLink 2 message signing: signing frames, checking them, the replay rules.
 //! - [`trajectory_wire`]: polynomial segments on the wire and the upload's CRC-32.
 //!
 //! `no_std` and heap-free unless the `std` feature is on.
@@ -34,6 +35,7 @@ pub mod utils {
 pub mod conventions;
 pub mod framing;
 pub mod ned;
+pub mod signing;
 pub mod trajectory_wire;
 
 #[cfg(test)]
