@@ -5,11 +5,13 @@
 //! Services: heartbeat (1 Hz), AUTOPILOT_VERSION on request, SYS_STATUS, STATUSTEXT for every
 //! refusal, the parameter protocol ([`crate::services::params`]), commands with COMMAND_ACK
 //! ([`Endpoint::command`]), telemetry streams ([`crate::services::streams`]) and the trajectory
-//! upload ([`crate::services::upload`]).
+//! upload ([`crate::services::upload`]). Once a signing key is provisioned, every frame passes
+//! [`crate::services::signing`] first.
 
 use crate::modes;
 use crate::services::command_cache::CommandCache;
 use crate::services::params::{ParamList, value_of};
+use crate::services::signing::{Signing, SigningPolicy};
 use crate::services::status_text::{StatusTexts, text};
 use crate::services::streams::{IntervalRefused, Streams};
 use crate::services::upload::{NO_SEGMENT, Peer, UploadConfig, UploadEvent, UploadReceiver};
@@ -22,6 +24,8 @@ use cyb_core::variants::{InnerKind, OuterKind};
 use cyb_params::{ParamId, SetRefused};
 use cyb_protocol::conventions::{FORCE_DISARM_MAGIC, param_name};
 use cyb_protocol::dialect::*;
+use cyb_protocol::framing::Frame;
+use cyb_protocol::signing::Rejected;
 use cyb_protocol::{MavHeader, MavMessage, Message, MessageData};
 
 /// Longest heartbeat interval a SET_MESSAGE_INTERVAL may ask for [µs].
@@ -51,11 +55,19 @@ pub struct EndpointConfig {
     pub param_list_interval_us: u64,
     /// Upload timing.
     pub upload: UploadConfig,
+    /// Which unsigned frames a vehicle with a signing key still takes.
+    pub signing_policy: SigningPolicy,
 }
 
 impl Default for EndpointConfig {
     fn default() -> Self {
-        Self { system_id: 1, component_id: 1, param_list_interval_us: 250, upload: UploadConfig::default() }
+        Self {
+            system_id: 1,
+            component_id: 1,
+            param_list_interval_us: 250,
+            upload: UploadConfig::default(),
+            signing_policy: SigningPolicy::default(),
+        }
     }
 }
 
@@ -90,6 +102,9 @@ pub struct EndpointCounters {
     pub param_refusals: u32,
     /// Uploads accepted.
     pub uploads_accepted: u32,
+    /// Frames refused by signing (unsigned changes, bad signatures, replays; details in
+    /// [`Signing::counters`]).
+    pub refused_unauthenticated: u32,
 }
 
 /// The vehicle's MAVLink endpoint (module docs).
@@ -109,6 +124,7 @@ pub struct Endpoint {
     last_selection: Option<(OuterKind, InnerKind)>,
     pending: heapless::Deque<u32, 8>,
     counters: EndpointCounters,
+    signing: Signing,
 }
 
 type Out<'a> = &'a mut dyn FnMut(&MavMessage);
@@ -132,12 +148,24 @@ impl Endpoint {
             last_selection: None,
             pending: heapless::Deque::new(),
             counters: EndpointCounters::default(),
+            signing: Signing::new(config.signing_policy),
         }
     }
 
     /// What the endpoint did so far.
     pub fn counters(&self) -> EndpointCounters {
         self.counters
+    }
+
+    /// The signing state: the key, the clock, what was refused.
+    pub fn signing(&self) -> &Signing {
+        &self.signing
+    }
+
+    /// The signing state, to provision a stored key at boot, advance the clock, or take a key
+    /// change to store.
+    pub fn signing_mut(&mut self) -> &mut Signing {
+        &mut self.signing
     }
 
     /// Queues a STATUSTEXT.
@@ -150,12 +178,33 @@ impl Endpoint {
             && (component == 0 || component == self.config.component_id)
     }
 
-    /// Handles one received message.
+    /// Handles one received message without its frame: taken as unsigned, so once a key is set
+    /// only reads pass (the policy). Hosts with the bytes use [`Endpoint::handle_frame`].
     pub fn handle(
         &mut self,
         now: TimeUs,
         header: &MavHeader,
         msg: &MavMessage,
+        v: &mut Vehicle,
+        out: Out<'_>,
+    ) {
+        self.handle_from(now, header, msg, None, false, v, out);
+    }
+
+    /// Handles one received frame: its signature is checked once a key is set. `trusted_link`:
+    /// it came on a link that may provision a key (module docs of [`crate::services::signing`]).
+    pub fn handle_frame(&mut self, now: TimeUs, frame: &Frame, trusted_link: bool, v: &mut Vehicle, out: Out<'_>) {
+        self.handle_from(now, &frame.header, &frame.message, Some(frame.raw_bytes()), trusted_link, v, out);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn handle_from(
+        &mut self,
+        now: TimeUs,
+        header: &MavHeader,
+        msg: &MavMessage,
+        raw: Option<&[u8]>,
+        trusted_link: bool,
         v: &mut Vehicle,
         out: Out<'_>,
     ) {
@@ -165,9 +214,25 @@ impl Endpoint {
             self.counters.not_for_us = self.counters.not_for_us.saturating_add(1);
             return;
         }
-        self.counters.handled = self.counters.handled.saturating_add(1);
         let peer = Peer { system: header.system_id as u8, component: header.component_id };
+        let admitted = match self.signing.admit(raw, header.system_id, header.component_id, msg) {
+            Ok(a) => a,
+            Err(why) => return self.refuse(now, peer, msg, why, v, out),
+        };
+        self.counters.handled = self.counters.handled.saturating_add(1);
         match msg {
+            MavMessage::SETUP_SIGNING(m) => {
+                let armed = v.stack().mode() != FlightMode::Disarmed;
+                match self.signing.setup(m, admitted, trusted_link, armed) {
+                    Ok(change) if change.key.is_some() => {
+                        self.say(MavSeverity::MAV_SEVERITY_NOTICE, format_args!("signing: key set, frames signed"))
+                    }
+                    Ok(_) => self.say(MavSeverity::MAV_SEVERITY_NOTICE, format_args!("signing: off (key cleared)")),
+                    Err(why) => {
+                        self.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("SETUP_SIGNING refused: {why}"))
+                    }
+                }
+            }
             MavMessage::PARAM_REQUEST_LIST(_) => self.param_list.start(now),
             MavMessage::PARAM_REQUEST_READ(m) => {
                 let id = if m.param_index >= 0 {
@@ -236,6 +301,49 @@ impl Endpoint {
                 }
             }
             _ => {}
+        }
+    }
+
+    /// A frame signing refused: counted; said at most once a second (with how many were not said);
+    /// a command gets a DENIED ACK and a parameter set the current value, within the reply budget.
+    fn refuse(&mut self, now: TimeUs, peer: Peer, msg: &MavMessage, why: Rejected, v: &Vehicle, out: Out<'_>) {
+        self.counters.refused_unauthenticated = self.counters.refused_unauthenticated.saturating_add(1);
+        if let Some(unsaid) = self.signing.may_say_refusal(now) {
+            let name = msg.message_name();
+            let (s, c) = (peer.system, peer.component);
+            let reason = why.reason();
+            if unsaid > 0 {
+                self.say(
+                    MavSeverity::MAV_SEVERITY_WARNING,
+                    format_args!("{name} from {s}/{c} refused: {reason}, signing on (+{unsaid} more)"),
+                );
+            } else {
+                self.say(MavSeverity::MAV_SEVERITY_WARNING, format_args!("{name} from {s}/{c} refused: {reason}, signing on"));
+            }
+        }
+        if !self.signing.may_reply_to_refusal(now) {
+            return;
+        }
+        let command = match msg {
+            MavMessage::COMMAND_LONG(m) => Some(m.command),
+            MavMessage::COMMAND_INT(m) => Some(m.command),
+            MavMessage::PARAM_SET(m) => {
+                if let Some(id) = ParamId::from_name(param_name(&m.param_id)) {
+                    out(&MavMessage::PARAM_VALUE(value_of(v.params(), id)));
+                }
+                None
+            }
+            _ => None,
+        };
+        if let Some(command) = command {
+            out(&MavMessage::COMMAND_ACK(COMMAND_ACK_DATA {
+                command,
+                result: MavResult::MAV_RESULT_DENIED,
+                progress: 0,
+                result_param2: 0,
+                target_system: peer.system,
+                target_component: peer.component,
+            }));
         }
     }
 

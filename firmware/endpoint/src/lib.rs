@@ -24,6 +24,8 @@ pub mod vehicle;
 
 #[cfg(test)]
 mod endpoint_tests;
+#[cfg(test)]
+mod signing_tests;
 
 pub use endpoint::{Endpoint, EndpointConfig, EndpointCounters};
 pub use vehicle::{Applied, Vehicle};

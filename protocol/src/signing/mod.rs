@@ -15,16 +15,19 @@
 //! - [`replay`]: the acceptance rules (signature, the per-stream timestamp rule, the clock window)
 //!   over a fixed table of streams.
 //! - [`clock`]: the sender's own timestamp, kept strictly increasing.
+//! - [`signer`]: every outgoing frame signed while there is a key.
 
 pub mod clock;
 pub mod frame;
 pub mod key;
 pub mod replay;
+pub mod signer;
 
 pub use clock::SigningClock;
 pub use frame::{SignatureBlock, sign, signature_block, signature_of};
 pub use key::SecretKey;
 pub use replay::{Rejected, StreamId, Verifier};
+pub use signer::Signer;
 
 /// Seconds from the Unix epoch to the signing epoch, 2015-01-01 00:00 UTC.
 pub const SIGNING_EPOCH_UNIX_S: u64 = 1_420_070_400;

@@ -2,6 +2,7 @@
 
 pub mod command_cache;
 pub mod params;
+pub mod signing;
 pub mod status_text;
 pub mod streams;
 pub mod upload;
