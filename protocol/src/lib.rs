@@ -23,7 +23,7 @@ mod generated {
 pub use generated::cybflight as dialect;
 /// One message of the dialect.
 pub use generated::cybflight::MavMessage;
-pub use mavlink_core::{MavHeader, MavlinkVersion, Message, MessageData};
+pub use mavlink_core::{MAVLinkV2MessageRaw, MavHeader, MavlinkVersion, Message, MessageData};
 
 /// The path the generated serde attributes name for field defaults (`crate::utils::RustDefault`).
 #[cfg(feature = "serde")]

@@ -193,7 +193,14 @@ impl Endpoint {
 
     /// Handles one received frame: its signature is checked once a key is set. `trusted_link`:
     /// it came on a link that may provision a key (module docs of [`crate::services::signing`]).
-    pub fn handle_frame(&mut self, now: TimeUs, frame: &Frame, trusted_link: bool, v: &mut Vehicle, out: Out<'_>) {
+    pub fn handle_frame(
+        &mut self,
+        now: TimeUs,
+        frame: &Frame,
+        trusted_link: bool,
+        v: &mut Vehicle,
+        out: Out<'_>,
+    ) {
         self.handle_from(now, &frame.header, &frame.message, Some(frame.raw_bytes()), trusted_link, v, out);
     }
 
@@ -224,13 +231,15 @@ impl Endpoint {
             MavMessage::SETUP_SIGNING(m) => {
                 let armed = v.stack().mode() != FlightMode::Disarmed;
                 match self.signing.setup(m, admitted, trusted_link, armed) {
-                    Ok(change) if change.key.is_some() => {
-                        self.say(MavSeverity::MAV_SEVERITY_NOTICE, format_args!("signing: key set, frames signed"))
+                    Ok(change) if change.key.is_some() => self.say(
+                        MavSeverity::MAV_SEVERITY_NOTICE,
+                        format_args!("signing: key set, frames signed"),
+                    ),
+                    Ok(_) => {
+                        self.say(MavSeverity::MAV_SEVERITY_NOTICE, format_args!("signing: off (key cleared)"))
                     }
-                    Ok(_) => self.say(MavSeverity::MAV_SEVERITY_NOTICE, format_args!("signing: off (key cleared)")),
-                    Err(why) => {
-                        self.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("SETUP_SIGNING refused: {why}"))
-                    }
+                    Err(why) => self
+                        .say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("SETUP_SIGNING refused: {why}")),
                 }
             }
             MavMessage::PARAM_REQUEST_LIST(_) => self.param_list.start(now),
@@ -306,7 +315,15 @@ impl Endpoint {
 
     /// A frame signing refused: counted; said at most once a second (with how many were not said);
     /// a command gets a DENIED ACK and a parameter set the current value, within the reply budget.
-    fn refuse(&mut self, now: TimeUs, peer: Peer, msg: &MavMessage, why: Rejected, v: &Vehicle, out: Out<'_>) {
+    fn refuse(
+        &mut self,
+        now: TimeUs,
+        peer: Peer,
+        msg: &MavMessage,
+        why: Rejected,
+        v: &Vehicle,
+        out: Out<'_>,
+    ) {
         self.counters.refused_unauthenticated = self.counters.refused_unauthenticated.saturating_add(1);
         if let Some(unsaid) = self.signing.may_say_refusal(now) {
             let name = msg.message_name();
@@ -318,7 +335,10 @@ impl Endpoint {
                     format_args!("{name} from {s}/{c} refused: {reason}, signing on (+{unsaid} more)"),
                 );
             } else {
-                self.say(MavSeverity::MAV_SEVERITY_WARNING, format_args!("{name} from {s}/{c} refused: {reason}, signing on"));
+                self.say(
+                    MavSeverity::MAV_SEVERITY_WARNING,
+                    format_args!("{name} from {s}/{c} refused: {reason}, signing on"),
+                );
             }
         }
         if !self.signing.may_reply_to_refusal(now) {

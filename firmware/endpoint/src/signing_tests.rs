@@ -214,7 +214,10 @@ fn parameter_sets_and_uploads_need_a_signature() {
     let plain = r.unsigned(&begin);
     r.deliver(&plain, false);
     assert!(
-        !r.take().iter().any(|m| matches!(m, MavMessage::CYB_TRAJECTORY_REQUEST_SEGMENT(_) | MavMessage::CYB_TRAJECTORY_ACK(_))),
+        !r.take().iter().any(|m| matches!(
+            m,
+            MavMessage::CYB_TRAJECTORY_REQUEST_SEGMENT(_) | MavMessage::CYB_TRAJECTORY_ACK(_)
+        )),
         "an unsigned upload gets no reply from the upload service"
     );
     let signed = r.signed(&set);

@@ -67,6 +67,18 @@ struct RunArgs {
     /// every boot starts from the defaults.
     #[arg(long, value_name = "PATH")]
     param_file: Option<std::path::PathBuf>,
+    /// Keep the MAVLink signing key in this file (default: PARAM_FILE.signing beside --param-file;
+    /// without either, a key set by SETUP_SIGNING lasts until exit). See docs/signing.md.
+    #[arg(long, value_name = "PATH")]
+    signing_store: Option<std::path::PathBuf>,
+    /// Sign and require signatures from boot with the key in FILE (64 hex digits, as `cyb signing
+    /// keygen` writes); it replaces a stored key and is stored.
+    #[arg(long, value_name = "FILE")]
+    key: Option<std::path::PathBuf>,
+    /// Once keyed, refuse unsigned reads too (parameter and message requests, heartbeats); by
+    /// default reads are answered unsigned.
+    #[arg(long)]
+    sign_reads: bool,
 }
 
 #[derive(clap::Args)]
@@ -220,6 +232,13 @@ fn run_run(args: RunArgs) -> Result<(), String> {
         options.duration_s = Some(d);
     }
     options.param_file = args.param_file;
+    options.signing_store = args.signing_store;
+    if let Some(path) = &args.key {
+        options.key = Some(cyb_sitl::run::signing::read_key_file(path)?);
+    }
+    if args.sign_reads {
+        options.signing_policy = cyb_endpoint::services::signing::SigningPolicy::AllSigned;
+    }
     cyb_sitl::run::run(&options)
 }
 

@@ -31,7 +31,8 @@ async fn command(
 ) -> CliResult<CommandReply> {
     let reply = client.command(cmd, params).await?;
     if !reply.accepted() {
-        return Err(CliError::refused(format!("{what} refused: {}", reply.describe())));
+        let hint = client.signing_hint().map(|h| format!("; {h}")).unwrap_or_default();
+        return Err(CliError::refused(format!("{what} refused: {}{hint}", reply.describe())));
     }
     for t in &reply.texts {
         out.note(format!("vehicle: {}", t.text));

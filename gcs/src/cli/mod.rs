@@ -1,6 +1,6 @@
 //! The `cyb` command line: flags and subcommands ([`Cli`]), and the dispatch to one module per
 //! group of subcommands. Every subcommand takes the global flags (`--link`, `--sysid`,
-//! `--timeout`, `--json`, `--quiet`) before or after its name. The JSON keys and exit codes are
+//! `--timeout`, `--json`, `--quiet`, `--key`) before or after its name. The JSON keys and exit codes are
 //! the scripting interface, documented in `docs/cli.md`.
 
 mod actions;
@@ -14,6 +14,7 @@ mod record_cmd;
 mod replay_cmd;
 mod replay_tui;
 mod session;
+mod signing_cmd;
 mod sim_child;
 mod status;
 mod traj_cmd;
@@ -60,6 +61,10 @@ pub struct Global {
     /// Print nothing but errors (and the JSON asked for).
     #[arg(long, short, global = true)]
     pub quiet: bool,
+    /// Sign everything sent with the key in FILE (64 hex digits; `cyb signing keygen`) and take
+    /// only the vehicle's frames signed with it (docs/signing.md).
+    #[arg(long, global = true, value_name = "FILE", value_parser = signing_cmd::KeyFile::parse)]
+    pub key: Option<signing_cmd::KeyFile>,
 }
 
 fn positive_seconds(s: &str) -> Result<f64, String> {
@@ -129,6 +134,9 @@ pub enum Command {
     /// Flight logs: what one holds, its summary, recovering one cut short, its figures.
     #[command(subcommand)]
     Log(log_cmd::LogCommand),
+    /// MAVLink signing: make a key, provision it on the vehicle, switch it off.
+    #[command(subcommand)]
+    Signing(signing_cmd::SigningCommand),
     /// The terminal ground station on --link (press ? for the keys).
     Tui(TuiArgs),
     /// Start a simulated vehicle (cyb-sitl run) on a free local port and open the TUI on it; the
@@ -297,6 +305,7 @@ async fn run(cli: &Cli, out: &Output) -> CliResult {
         Command::Record(a) => record_cmd::run(g, out, a).await,
         Command::Log(c) => log_cmd::run(out, c),
         Command::Replay(a) => replay_cmd::run(out, a).await,
+        Command::Signing(c) => signing_cmd::run(g, out, c).await,
         Command::Tui(args) => tui_cmd::tui(g, out, args).await,
         Command::Sim { tui, sitl_args } => tui_cmd::sim(g, out, tui, sitl_args).await,
     }

@@ -129,7 +129,11 @@ async fn set(g: &Global, out: &Output, name: &str, value: &str) -> CliResult {
         out.note(format!("vehicle: {}", t.text));
     }
     if !reply.accepted {
-        let why = reply.texts.last().map_or("no reason given".to_string(), |t| t.text.clone());
+        let why = match (reply.texts.last(), client.signing_hint()) {
+            (Some(t), _) => t.text.clone(),
+            (None, Some(hint)) => hint.to_string(),
+            (None, None) => "no reason given".to_string(),
+        };
         return Err(CliError::refused(format!(
             "{} = {} refused by the vehicle ({why}); it keeps {}",
             meta.name,

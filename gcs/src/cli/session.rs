@@ -14,8 +14,16 @@ const OTHERS_GRACE: Duration = Duration::from_millis(100);
 
 /// A connected client (the vehicle has sent a heartbeat).
 pub async fn connect(g: &Global, out: &Output) -> CliResult<VehicleClient> {
+    connect_with(g, out, true).await
+}
+
+/// As [`connect`]; with `verify` and `--key`, the vehicle's frames must be signed with the key
+/// (without `verify` they are only signed by us, for `cyb signing setup`).
+pub async fn connect_with(g: &Global, out: &Output, verify: bool) -> CliResult<VehicleClient> {
     let mut config = ClientConfig::new(g.link.clone());
     config.system_id = g.sysid;
+    config.key = g.key.as_ref().map(|k| k.key);
+    config.verify = if verify { config.key } else { None };
     let timeout = Duration::from_secs_f64(g.timeout);
     let link = g.link.to_string();
     let spinner = out.spinner(&format!("waiting for a heartbeat on {link}"));
@@ -30,7 +38,15 @@ pub async fn connect(g: &Global, out: &Output) -> CliResult<VehicleClient> {
     let target = client.wait_vehicle(timeout.saturating_sub(start.elapsed())).await;
     spinner.finish_and_clear();
     let target = target.map_err(|e| {
-        let others = client.link_state().other_systems;
+        let state = client.link_state();
+        let others = state.other_systems;
+        if let Some(k) = g.key.as_ref().filter(|_| state.unauthenticated > 0 && verify) {
+            return CliError::link(format!(
+                "{e}; {} frames were not signed with the key in {} (is signing on at the vehicle? `cyb signing setup`)",
+                state.unauthenticated,
+                k.path.display()
+            ));
+        }
         match (g.sysid, others.is_empty()) {
             (Some(s), false) => CliError::link(format!(
                 "{e}; heard system(s) {}, but not --sysid {s}",

@@ -82,7 +82,12 @@ fn catalogue(dirs: &[PathBuf]) -> CliResult<Vec<PathBuf>> {
 pub async fn sim(g: &Global, out: &Output, tui: &TuiArgs, args: &[String]) -> CliResult {
     let catalogue = catalogue(&tui.mission_dirs)?;
     let viewer = crate::rerun::live::Viewer::start(tui.rerun.as_deref()).map_err(CliError::input)?;
-    let mut child = SitlChild::start(args)?;
+    // With --key the simulated vehicle is keyed from boot with the same key.
+    let mut args = args.to_vec();
+    if let Some(k) = &g.key {
+        args.extend(["--key".to_string(), k.path.display().to_string()]);
+    }
+    let mut child = SitlChild::start(&args)?;
     let mut g = g.clone();
     g.link = child.link.clone();
     g.timeout = g.timeout.max(10.0);

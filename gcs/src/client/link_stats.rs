@@ -73,6 +73,11 @@ pub struct LinkState {
     pub bytes_per_s: f64,
     /// Frames we could not send (nowhere to send yet, or a full serial queue).
     pub unsent: u64,
+    /// Frames dropped because they were not signed with our key, or were replays
+    /// ([`ClientConfig::verify`](super::ClientConfig::verify)).
+    pub unauthenticated: u64,
+    /// Frames received signed (MAVLink 2 signing), verified or not.
+    pub signed_received: u64,
     /// Why the link closed, once it has.
     pub closed: Option<String>,
     /// Since when frames of the target are counted (its first heartbeat).

@@ -27,12 +27,16 @@ pub use subscription::{Filter, Incoming, Subscription};
 use crate::link::{LinkSpec, Transport};
 use cyb_protocol::MavMessage;
 use cyb_protocol::framing::Encoder;
+use cyb_protocol::signing::{SecretKey, Signer};
 use std::sync::Arc;
 use std::sync::atomic::AtomicU64;
 use std::time::Duration;
 use subscription::Subscriber;
 use task::{Request, TaskConfig};
 use tokio::sync::{mpsc, oneshot, watch};
+
+/// Our signing link id.
+pub const GCS_LINK_ID: u8 = 0;
 
 /// Requests the API may have queued for the task.
 const REQUEST_QUEUE: usize = 64;
@@ -50,12 +54,25 @@ pub struct ClientConfig {
     pub gcs_component_id: u8,
     /// Send a GCS heartbeat at 1 Hz.
     pub send_heartbeat: bool,
+    /// Sign everything sent with this key (`cyb --key`).
+    pub key: Option<SecretKey>,
+    /// Take only the vehicle's frames signed with this key, fresh (docs/signing.md); others are
+    /// dropped and counted in [`LinkState::unauthenticated`].
+    pub verify: Option<SecretKey>,
 }
 
 impl ClientConfig {
     /// The defaults for `link`.
     pub fn new(link: LinkSpec) -> Self {
-        Self { link, system_id: None, gcs_system_id: 255, gcs_component_id: 190, send_heartbeat: true }
+        Self {
+            link,
+            system_id: None,
+            gcs_system_id: 255,
+            gcs_component_id: 190,
+            send_heartbeat: true,
+            key: None,
+            verify: None,
+        }
     }
 }
 
@@ -77,6 +94,8 @@ impl VehicleClient {
             want_system: config.system_id,
             encoder: Encoder::new(config.gcs_system_id, config.gcs_component_id),
             send_heartbeat: config.send_heartbeat,
+            signer: Signer::new(config.key, GCS_LINK_ID),
+            verify: config.verify,
         };
         tokio::spawn(task::run(transport, task_config, requests_rx, state_tx));
         Ok(Self { requests, state, config: Arc::new(config) })
@@ -85,6 +104,12 @@ impl VehicleClient {
     /// The client's configuration.
     pub fn config(&self) -> &ClientConfig {
         &self.config
+    }
+
+    /// For a refusal: when the vehicle signs its frames and we send unsigned, the likely reason.
+    pub fn signing_hint(&self) -> Option<&'static str> {
+        (self.config.key.is_none() && self.state.borrow().signed_received > 0)
+            .then_some("the vehicle has signing on and takes changes only signed: pass --key FILE")
     }
 
     /// The latest link state.

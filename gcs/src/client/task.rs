@@ -18,6 +18,9 @@ use cyb_protocol::dialect::{
     COMMAND_LONG_DATA, HEARTBEAT_DATA, MavAutopilot, MavCmd, MavModeFlag, MavState, MavType,
 };
 use cyb_protocol::framing::{Encoder, Receiver};
+use cyb_protocol::signing::{
+    SecretKey, Signer, SigningClock, Verifier, signature_block, timestamp_of_unix_us,
+};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, oneshot, watch};
@@ -41,6 +44,20 @@ pub(crate) struct TaskConfig {
     pub want_system: Option<u8>,
     pub encoder: Encoder,
     pub send_heartbeat: bool,
+    pub signer: Signer,
+    pub verify: Option<SecretKey>,
+}
+
+/// Signed streams of the vehicle side the client tracks.
+const SIGNED_STREAMS: usize = 8;
+
+/// The wall clock as a signing timestamp [10 µs since 2015-01-01].
+fn signing_now_10us() -> u64 {
+    let unix_us = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_micros() as u64)
+        .unwrap_or(0);
+    timestamp_of_unix_us(unix_us)
 }
 
 pub(crate) async fn run(
@@ -50,6 +67,7 @@ pub(crate) async fn run(
     state_tx: watch::Sender<LinkState>,
 ) {
     let mut rx = Receiver::new();
+    let mut verifier = Verifier::<SIGNED_STREAMS>::default();
     let mut state = LinkState::default();
     let mut counter = LinkCounter::default();
     let mut subscribers: Vec<Subscriber> = Vec::new();
@@ -73,8 +91,18 @@ pub(crate) async fn run(
                 counter.bytes(n);
                 let mut changed = false;
                 let now = Instant::now();
+                let mut clock = SigningClock::starting_at(signing_now_10us());
                 rx.feed_frames(&buf[..n], |frame| {
                     let header = frame.header;
+                    if signature_block(frame.raw_bytes()).is_some() {
+                        state.signed_received += 1;
+                    }
+                    if let Some(key) = &config.verify
+                        && verifier.check(key, frame.raw_bytes(), header.system_id, header.component_id, &mut clock).is_err()
+                    {
+                        state.unauthenticated += 1;
+                        return;
+                    }
                     changed |= observe(&mut state, &mut counter, config.want_system, header, &frame.message, now);
                     if state.target.is_some_and(|t| u32::from(t.system) == header.system_id) {
                         let raw = Arc::from(frame.raw_bytes());
@@ -93,7 +121,7 @@ pub(crate) async fn run(
                         target_component: 0,
                         ..Default::default()
                     });
-                    send(&mut transport, &mut config.encoder, &ask, &mut state).await;
+                    send(&mut transport, &mut config.encoder, &mut config.signer, &ask, &mut state).await;
                 }
                 if changed || now.duration_since(last_publish) >= PUBLISH_INTERVAL {
                     last_publish = now;
@@ -102,7 +130,7 @@ pub(crate) async fn run(
             }
             request = requests.recv() => match request {
                 Some(Request::Send(message, done)) => {
-                    let ok = send(&mut transport, &mut config.encoder, &message, &mut state).await;
+                    let ok = send(&mut transport, &mut config.encoder, &mut config.signer, &message, &mut state).await;
                     let _ = done.send(ok);
                 }
                 Some(Request::Subscribe(s)) => subscribers.push(s),
@@ -117,7 +145,7 @@ pub(crate) async fn run(
                     system_status: MavState::MAV_STATE_ACTIVE,
                     mavlink_version: 3,
                 });
-                send(&mut transport, &mut config.encoder, &hb, &mut state).await;
+                send(&mut transport, &mut config.encoder, &mut config.signer, &hb, &mut state).await;
             }
             _ = second.tick() => {
                 let now = Instant::now();
@@ -133,10 +161,11 @@ pub(crate) async fn run(
 async fn send(
     transport: &mut Transport,
     encoder: &mut Encoder,
+    signer: &mut Signer,
     message: &MavMessage,
     state: &mut LinkState,
 ) -> bool {
-    let frame = encoder.encode(message);
+    let frame = signer.encode(encoder, message, signing_now_10us());
     match transport.send(frame.raw_bytes()).await {
         Ok(true) => true,
         Ok(false) | Err(_) => {

@@ -25,7 +25,7 @@ pub mod signer;
 
 pub use clock::SigningClock;
 pub use frame::{SignatureBlock, sign, signature_block, signature_of};
-pub use key::SecretKey;
+pub use key::{KeyTextError, SecretKey};
 pub use replay::{Rejected, StreamId, Verifier};
 pub use signer::Signer;
 

@@ -17,10 +17,10 @@
 //! live stream, the new stream is refused ([`Rejected::StreamsFull`]) and the known ones go on.
 //! Only frames with a valid signature reach this point, so only a key holder can fill the table.
 
+use super::ONE_MINUTE_10US;
 use super::clock::SigningClock;
 use super::frame::{SignatureBlock, signature_block, signature_matches};
 use super::key::SecretKey;
-use super::ONE_MINUTE_10US;
 
 /// One logical stream of signed frames.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -43,7 +43,12 @@ impl Signer {
     }
 
     /// `message` as the encoder's next frame, signed at host time `now_10us` when there is a key.
-    pub fn encode(&mut self, encoder: &mut Encoder, message: &MavMessage, now_10us: u64) -> MAVLinkV2MessageRaw {
+    pub fn encode(
+        &mut self,
+        encoder: &mut Encoder,
+        message: &MavMessage,
+        now_10us: u64,
+    ) -> MAVLinkV2MessageRaw {
         match &self.key {
             Some(key) => {
                 let t = self.clock.next(now_10us);

@@ -33,7 +33,8 @@ fn a_signed_frame_decodes_with_its_block_and_verifies_once() {
     let mut rx = Receiver::new();
     let mut frames = Vec::new();
     rx.feed_frames(&bytes, |f| frames.push(f.raw_bytes().to_vec()));
-    assert_eq!(frames, [bytes.clone()], "the CRC covers the signed flag");
+    assert_eq!(frames.len(), 1, "the CRC covers the signed flag");
+    assert_eq!(frames[0], bytes);
     let block = signature_block(&bytes).unwrap();
     assert_eq!((block.link_id, block.timestamp_10us), (3, T0));
     let mut v = Verifier::<4>::default();
@@ -117,4 +118,17 @@ fn timestamps_count_from_2015() {
     assert_eq!(timestamp_of_unix_us(SIGNING_EPOCH_UNIX_S * 1_000_000), 0);
     assert_eq!(timestamp_of_unix_us(SIGNING_EPOCH_UNIX_S * 1_000_000 + 1_000_000), 100_000);
     assert_eq!(timestamp_of_unix_us(0), 0);
+}
+
+#[test]
+fn keys_read_and_write_as_64_hex_digits() {
+    let k = SecretKey::new(core::array::from_fn(|i| (i * 9) as u8));
+    let hex = k.to_hex();
+    let text = core::str::from_utf8(&hex).unwrap();
+    assert_eq!(&text[..6], "000912");
+    assert_eq!(SecretKey::from_hex(&std::format!("  {}\n", text.to_uppercase())), Ok(k));
+    assert_eq!(SecretKey::from_hex("abc"), Err(KeyTextError::Length(3)));
+    let mut bad = std::string::String::from(text);
+    bad.replace_range(10..11, "g");
+    assert_eq!(SecretKey::from_hex(&bad), Err(KeyTextError::NotHex(10)));
 }

@@ -142,7 +142,9 @@ pub enum SetupRefused {
 impl core::fmt::Display for SetupRefused {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
-            SetupRefused::Untrusted => f.write_str("not on a trusted link and not signed with the current key"),
+            SetupRefused::Untrusted => {
+                f.write_str("not on a trusted link and not signed with the current key")
+            }
             SetupRefused::Armed => f.write_str("armed"),
             SetupRefused::Malformed(why) => f.write_str(why),
         }
@@ -234,14 +236,17 @@ impl Signing {
                         Rejected::BadSignature => &mut c.refused_bad_signature,
                         Rejected::StreamsFull => &mut c.refused_streams_full,
                         Rejected::Unsigned => &mut c.refused_unsigned,
-                        Rejected::Replayed | Rejected::TooOld | Rejected::TooFarAhead => &mut c.refused_timestamp,
+                        Rejected::Replayed | Rejected::TooOld | Rejected::TooFarAhead => {
+                            &mut c.refused_timestamp
+                        }
                     };
                     *n = n.saturating_add(1);
                     Err(why)
                 }
             },
             None if self.policy == SigningPolicy::ReadsUnsigned && access_of(msg) == Access::Read => {
-                self.counters.accepted_unsigned_reads = self.counters.accepted_unsigned_reads.saturating_add(1);
+                self.counters.accepted_unsigned_reads =
+                    self.counters.accepted_unsigned_reads.saturating_add(1);
                 Ok(Admitted::UnsignedRead)
             }
             // SETUP_SIGNING on a trusted link is the way back in after a lost key; its own rules
@@ -297,8 +302,12 @@ impl Signing {
         }
         match (key.is_zero(), t == 0) {
             (true, true) => Ok(KeyChange { key: None, timestamp_10us: self.clock.now() }),
-            (true, false) => Err(SetupRefused::Malformed("an all-zero key clears signing only with initial_timestamp 0")),
-            (false, true) => Err(SetupRefused::Malformed("initial_timestamp 0 with a key (the sender's clock is needed)")),
+            (true, false) => {
+                Err(SetupRefused::Malformed("an all-zero key clears signing only with initial_timestamp 0"))
+            }
+            (false, true) => {
+                Err(SetupRefused::Malformed("initial_timestamp 0 with a key (the sender's clock is needed)"))
+            }
             (false, false) => {
                 self.clock.observe(t);
                 Ok(KeyChange { key: Some(key), timestamp_10us: self.clock.now() })

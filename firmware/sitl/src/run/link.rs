@@ -6,8 +6,7 @@
 //! Link strings follow MAVProxy and rust-mavlink: `udpout:HOST:PORT`, `udpin:HOST:PORT`,
 //! `tcpin:HOST:PORT`, `tcpout:HOST:PORT`.
 
-use cyb_protocol::framing::Receiver;
-use cyb_protocol::{MavHeader, MavMessage};
+use cyb_protocol::framing::{Frame, Receiver};
 use std::io::{ErrorKind, Read, Write};
 use std::net::{SocketAddr, TcpListener, TcpStream, ToSocketAddrs, UdpSocket};
 use std::sync::mpsc;
@@ -233,13 +232,19 @@ impl Link {
         &self.name
     }
 
-    /// Reads everything waiting and hands each complete message to `on_message`.
-    pub fn receive(&mut self, mut on_message: impl FnMut(MavHeader, MavMessage)) {
+    /// True for the pseudo-terminal, the SITL's stand-in for the board's USB serial port: the one
+    /// link on which a SETUP_SIGNING may provision a key without being signed (docs/signing.md).
+    pub fn is_trusted(&self) -> bool {
+        matches!(self.transport, Transport::Pty { .. })
+    }
+
+    /// Reads everything waiting and hands each complete frame (message and bytes) to `on_message`.
+    pub fn receive(&mut self, mut on_message: impl FnMut(Frame)) {
         let mut buf = [0u8; 2048];
         match &mut self.transport {
             Transport::UdpOut { socket, rx, .. } => {
                 while let Ok((n, _)) = socket.recv_from(&mut buf) {
-                    rx.feed(&buf[..n], &mut on_message);
+                    rx.feed_frames(&buf[..n], &mut on_message);
                 }
             }
             Transport::UdpIn { socket, peers } => {
@@ -254,7 +259,7 @@ impl Link {
                             peers.len() - 1
                         }
                     };
-                    peers[i].rx.feed(&buf[..n], &mut on_message);
+                    peers[i].rx.feed_frames(&buf[..n], &mut on_message);
                 }
             }
             Transport::TcpIn { listener, clients } => {
@@ -283,7 +288,7 @@ impl Link {
             }
             Transport::Pty { master } => loop {
                 match master.io.read(&mut buf) {
-                    Ok(n) if n > 0 => master.rx.feed(&buf[..n], &mut on_message),
+                    Ok(n) if n > 0 => master.rx.feed_frames(&buf[..n], &mut on_message),
                     _ => break,
                 }
             },
@@ -340,12 +345,12 @@ fn read_stream(
     s: &mut TcpStream,
     buf: &mut [u8],
     rx: &mut Receiver,
-    on_message: &mut impl FnMut(MavHeader, MavMessage),
+    on_message: &mut impl FnMut(Frame),
 ) -> bool {
     loop {
         match s.read(buf) {
             Ok(0) => return false,
-            Ok(n) => rx.feed(&buf[..n], &mut *on_message),
+            Ok(n) => rx.feed_frames(&buf[..n], &mut *on_message),
             Err(e) if e.kind() == ErrorKind::WouldBlock => return true,
             Err(e) if e.kind() == ErrorKind::Interrupted => continue,
             Err(_) => return false,

@@ -8,6 +8,8 @@
 
 pub mod link;
 pub mod param_file;
+pub mod signing;
+pub mod signing_store;
 pub(crate) mod sim_state;
 
 use crate::PositionSource;
@@ -15,10 +17,12 @@ use crate::sensor_feed::{SensorFeed, feed_truth};
 use cyb_core::scheduler::StackConfig;
 use cyb_core::variants::EstimatorKind;
 use cyb_core::vehicle::VehicleParams;
+use cyb_endpoint::services::signing::SigningPolicy;
 use cyb_endpoint::{Endpoint, EndpointConfig, Vehicle};
 use cyb_params::{ParamId, ParamTable};
 use cyb_protocol::dialect::MavSeverity;
 use cyb_protocol::framing::Encoder;
+use cyb_protocol::signing::SecretKey;
 use cyb_sim::{SensorsConfig, SimConfig, Simulator};
 use link::{Link, LinkSpec};
 use std::io::Write;
@@ -55,6 +59,13 @@ pub struct RunOptions {
     /// `emulate_solve_delay` is on, so each MPC command takes effect `MPC_SOLVE_US` after its solve
     /// starts, as on the board.
     pub stack: StackConfig,
+    /// Where the signing key persists; by default `<param_file>.signing` beside the parameter
+    /// file, none without one.
+    pub signing_store: Option<std::path::PathBuf>,
+    /// A key to sign with from boot (replacing a stored one, and stored).
+    pub key: Option<SecretKey>,
+    /// Which unsigned frames a keyed vehicle still takes.
+    pub signing_policy: SigningPolicy,
 }
 
 impl Default for RunOptions {
@@ -70,6 +81,9 @@ impl Default for RunOptions {
             speed: 1.0,
             param_file: None,
             stack: StackConfig { emulate_solve_delay: true, ..StackConfig::default() },
+            signing_store: None,
+            key: None,
+            signing_policy: SigningPolicy::default(),
         }
     }
 }
@@ -102,9 +116,26 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
     let mut vehicle =
         Vehicle::with_base_config(vehicle_params, table, options.stack).map_err(|e| e.to_string())?;
     let uses_truth = vehicle.stack().selection().estimator == EstimatorKind::Truth;
-    let config = EndpointConfig { system_id: options.system_id, ..EndpointConfig::default() };
+    let config = EndpointConfig {
+        system_id: options.system_id,
+        signing_policy: options.signing_policy,
+        ..EndpointConfig::default()
+    };
     let mut endpoint = Endpoint::new(config);
     let mut encoder = Encoder::new(config.system_id, config.component_id);
+    let store = options.signing_store.clone().or_else(|| {
+        options.param_file.as_ref().map(|p| {
+            let mut s = p.clone().into_os_string();
+            s.push(".signing");
+            std::path::PathBuf::from(s)
+        })
+    });
+    let (mut signing, line) = signing::VehicleSigning::boot(
+        store.map(|p| signing_store::SigningStore::new(&p)),
+        options.key,
+        &mut endpoint,
+    )?;
+    let _ = writeln!(stdout.lock(), "{line}");
 
     let mut links = Vec::new();
     for spec in &options.links {
@@ -137,16 +168,22 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
         let mut steps = 0;
         while sim.time().0 + period_us <= target_us.max(sim.time().0 + 1) && steps < MAX_CATCH_UP_STEPS {
             let now = sim.time();
+            let sign_10us = signing::wall_clock_10us();
+            endpoint.signing_mut().observe_clock(sign_10us);
             for l in links.iter_mut() {
-                l.receive(|h, m| inbox.push((h, m)));
+                let trusted = l.is_trusted();
+                l.receive(|f| inbox.push((f, trusted)));
             }
-            for (h, m) in inbox.drain(..) {
-                endpoint.handle(now, &h, &m, &mut vehicle, &mut |out| {
-                    let frame = encoder.encode(out);
+            for (f, trusted) in inbox.drain(..) {
+                endpoint.handle_frame(now, &f, trusted, &mut vehicle, &mut |out| {
+                    let frame = signing.encode(&mut encoder, out, sign_10us);
                     for l in links.iter_mut() {
                         l.send(frame.raw_bytes());
                     }
                 });
+                if let Err(e) = signing.take_change(&mut endpoint) {
+                    endpoint.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("{e}"));
+                }
             }
             feed.feed(&mut sim, vehicle.stack_mut(), |stack, fix| stack.on_odometry(fix));
             if uses_truth {
@@ -156,13 +193,13 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
             let (commands, _) = vehicle.tick(now);
             sim.step(&commands);
             endpoint.poll(now, &mut vehicle, &mut |out| {
-                let frame = encoder.encode(out);
+                let frame = signing.encode(&mut encoder, out, sign_10us);
                 for l in links.iter_mut() {
                     l.send(frame.raw_bytes());
                 }
             });
             if now.0.is_multiple_of(SIM_STATE_INTERVAL_US) {
-                let frame = encoder.encode(&sim_state::sim_state(&sim));
+                let frame = signing.encode(&mut encoder, &sim_state::sim_state(&sim), sign_10us);
                 for l in links.iter_mut() {
                     l.send(frame.raw_bytes());
                 }
