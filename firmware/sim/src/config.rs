@@ -1,5 +1,6 @@
 //! Simulator configuration and its validation.
 
+use crate::battery::{BatteryConfig, BatteryConfigError};
 use crate::ground::GroundConfig;
 use crate::plant_errors::{PlantErrors, PlantErrorsError};
 use crate::sensors::SensorsConfig;
@@ -55,6 +56,8 @@ pub struct SimConfig {
     pub sensors: SensorsConfig,
     /// Initial state (default: resting on the floor at the origin, nose east, rotors stopped).
     pub initial: InitialState,
+    /// The battery pack (default: 6S 1300 mAh, full; [`crate::battery`]).
+    pub battery: BatteryConfig,
     /// Master seed of every noise stream.
     pub seed: u64,
 }
@@ -70,6 +73,7 @@ impl Default for SimConfig {
             ground: GroundConfig::default(),
             sensors: SensorsConfig::default(),
             initial: InitialState::default(),
+            battery: BatteryConfig::default(),
             seed: 1,
         }
     }
@@ -90,6 +94,8 @@ pub enum ConfigError {
     SensorTiming(&'static str),
     /// A plant error is out of range (its field, value and allowed range).
     PlantErrors(PlantErrorsError),
+    /// A battery setting is out of range (its field, value and allowed range).
+    Battery(BatteryConfigError),
 }
 
 impl fmt::Display for ConfigError {
@@ -105,6 +111,7 @@ impl fmt::Display for ConfigError {
                 write!(f, "{s}: rate must be finite and positive, latency non-negative")
             }
             ConfigError::PlantErrors(e) => write!(f, "{e}"),
+            ConfigError::Battery(e) => write!(f, "{e}"),
         }
     }
 }
@@ -126,6 +133,7 @@ impl SimConfig {
         self.physics_period_us()?;
         self.vehicle.validate().map_err(ConfigError::Vehicle)?;
         self.plant_errors.validate(&self.vehicle).map_err(ConfigError::PlantErrors)?;
+        self.battery.validate().map_err(ConfigError::Battery)?;
         let i = &self.initial;
         let finite = i
             .position_m

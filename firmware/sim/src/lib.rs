@@ -12,13 +12,19 @@
 //! [`Simulator::step`].
 //!
 //! ```text
-//! RotorCommands ─> rotors ─> wrench ─┐   wind ─> aero ─┐
-//!                                    └─> rigid body (RK4) ─> ground contact ─> Truth ─> sensors
+//! RotorCommands ─> motor faults ─> rotors ─> wrench ─┐   wind + gust faults ─> aero ─┐
+//!                                    │               └─> rigid body (RK4) ─> ground contact ─> Truth
+//!                                    └─> shaft power ─> battery ──────────────────────────────> Truth
+//! Truth ─> sensors ─> sensor faults ─> SensorEvents
+//! ```
 //! ```
 #![forbid(unsafe_code)]
 
 pub mod aero;
+pub mod battery;
 pub mod config;
+pub mod fault_spec;
+pub mod faults;
 pub mod ground;
 pub mod noise;
 pub mod plant_errors;
@@ -29,7 +35,10 @@ pub mod sim;
 pub mod truth;
 pub mod wind;
 
+pub use battery::{Battery, BatteryConfig, BatteryState};
 pub use config::{ConfigError, InitialState, SimConfig};
+pub use fault_spec::{FaultSpec, FaultStart};
+pub use faults::{Fault, FaultError, FaultKind, FaultNotice, FaultSet, NoticeKind, SensorId};
 pub use ground::{Crash, CrashReason, GroundConfig, Touchdown};
 pub use plant_errors::{PlantErrorField, PlantErrors, PlantErrorsError};
 pub use sensors::{SensorEvent, SensorEvents, SensorsConfig};

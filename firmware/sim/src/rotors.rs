@@ -175,6 +175,24 @@ impl Rotors {
         (target_radps - omega_radps) / self.time_constant_s
     }
 
+    /// Mechanical power the motors put into their shafts at `speeds`, lagging towards `targets`
+    /// [W]: `Σ max(0, (k_m·T_i + I_r·ω̇_i)·ω_i)`, the propeller's drag torque plus the torque that
+    /// accelerates the rotor, times its speed. A rotor slowing down returns nothing (no
+    /// regenerative braking).
+    pub fn shaft_power_w(&self, speeds: &RotorSpeeds, targets: &RotorSpeeds) -> f64 {
+        speeds
+            .iter()
+            .zip(targets)
+            .take(self.count)
+            .enumerate()
+            .map(|(i, (omega, target))| {
+                let torque_nm = self.torque_per_thrust_m * self.thrust_n(i, *omega)
+                    + self.rotor_inertia_kgm2 * self.speed_rate_radps2(*omega, *target);
+                (torque_nm * omega).max(0.0)
+            })
+            .sum()
+    }
+
     /// The wrench of all rotors at `speeds`, each lagging towards its steady speed in `targets`
     /// (which sets `ω̇_i` and so the spin-up torque; `targets == speeds` is steady state).
     pub fn wrench(&self, speeds: &RotorSpeeds, targets: &RotorSpeeds) -> RotorWrench {

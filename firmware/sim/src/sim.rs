@@ -2,8 +2,9 @@
 //!
 //! Each [`Simulator::step`], over `h = 1/physics_rate` (whole microseconds):
 //!
-//! 1. rotor targets from the command (`MotorModel::steady_speed_radps`, zero when disarmed);
-//! 2. wind advances one step;
+//! 1. rotor targets from the command (`MotorModel::steady_speed_radps`, zero when disarmed), scaled
+//!    by any motor fault ([`crate::faults`]);
+//! 2. wind advances one step (plus any gust fault);
 //! 3. one RK4 step of the rigid body, the loads at each stage being rotor thrust and torque at the
 //!    exact lag solution for that stage's time (the spin-up torque from that stage's `ω̇`), plus drag
 //!    on the air-relative velocity, plus the plant's torque disturbance;
@@ -11,7 +12,12 @@
 //! 5. ground contact is resolved (clamp, impulse, friction, touchdown and crash records);
 //! 6. the truth is refreshed: `p̈` = the free acceleration at the new state plus the floor's velocity
 //!    change divided by `h`;
-//! 7. every sensor due at the new time samples the truth into its delay line.
+//! 7. the battery draws the step's current and takes the rotors' new shaft power
+//!    ([`crate::battery`]);
+//! 8. every sensor due at the new time samples the truth into its delay line.
+//!
+//! [`Simulator::poll_sensors`] hands out the samples due, after the active sensor faults changed
+//! them; [`Simulator::faults_mut`] injects and clears faults.
 //!
 //! The plant is `config.vehicle` changed by `config.plant_errors` ([`crate::plant_errors`]): the body
 //! has the true mass, the rotors the true thrust scales and lever arms about the true centre of mass.
@@ -20,6 +26,8 @@
 //! Nothing in a step allocates or panics.
 
 use crate::aero::DragModel;
+use crate::battery::Battery;
+use crate::faults::FaultSet;
 use crate::config::{ConfigError, SimConfig};
 use crate::ground::{Crash, Ground, Touchdown};
 use crate::rigid_body::{
@@ -50,6 +58,8 @@ pub struct Simulator {
     ground: Ground,
     sensors: SensorSuite,
     truth: Truth,
+    battery: Battery,
+    faults: FaultSet,
     invalid_throttle_count: u64,
 }
 
@@ -123,7 +133,10 @@ impl Simulator {
                 rotor_count: rotors.count(),
                 thrust_n: 0.0,
                 wind_mps: Vector3::zeros(),
+                battery: Default::default(),
             },
+            battery: Battery::new(config.battery),
+            faults: FaultSet::new(rotors.count(), config.sensors.gnss.origin),
             invalid_throttle_count: 0,
             config,
         };
@@ -133,7 +146,9 @@ impl Simulator {
 
     /// Advances the world by one physics step under `cmd` (held constant over the step).
     pub fn step(&mut self, cmd: &RotorCommands) {
-        let (target, invalid) = self.rotors.target_speeds(cmd);
+        let (mut target, invalid) = self.rotors.target_speeds(cmd);
+        self.faults.advance(self.time);
+        self.faults.apply_to_rotor_targets(self.time, &mut target);
         self.target_radps = target;
         self.invalid_throttle_count = self.invalid_throttle_count.saturating_add(u64::from(invalid));
         let start = *self.rotors.speeds_radps();
@@ -145,7 +160,7 @@ impl Simulator {
         let model = LoadModel {
             rotors: &self.rotors,
             drag: &self.drag,
-            wind_mps: self.wind.velocity_mps(),
+            wind_mps: self.wind_mps(),
             torque_disturbance_nm: self.config.plant_errors.torque_disturbance_nm,
         };
         self.body.step_rk4(self.dt_s, |state, stage| {
@@ -160,8 +175,15 @@ impl Simulator {
 
         self.time = TimeUs(self.time.0.saturating_add(self.period_us));
         let contact_dv_mps = self.ground.resolve(&mut self.body.state, &previous, self.time);
+        let shaft_power_w = self.rotors.shaft_power_w(self.rotors.speeds_radps(), &self.target_radps);
+        self.battery.step(shaft_power_w, self.dt_s);
         self.refresh_truth(contact_dv_mps);
         self.sensors.update(&self.truth);
+    }
+
+    /// The air's velocity now: the wind model's plus any gust fault, world [m/s].
+    fn wind_mps(&self) -> Vector3<f64> {
+        self.wind.velocity_mps() + self.faults.gust_mps(self.time)
     }
 
     /// Recomputes the truth at the current state; `contact_dv_mps` is the floor's velocity change in
@@ -170,7 +192,7 @@ impl Simulator {
         let model = LoadModel {
             rotors: &self.rotors,
             drag: &self.drag,
-            wind_mps: self.wind.velocity_mps(),
+            wind_mps: self.wind_mps(),
             torque_disturbance_nm: self.config.plant_errors.torque_disturbance_nm,
         };
         let s = self.body.state;
@@ -193,12 +215,29 @@ impl Simulator {
         t.rotor_speed_radps = *self.rotors.speeds_radps();
         t.thrust_n = thrust_n;
         t.wind_mps = model.wind_mps;
+        t.battery = *self.battery.state();
     }
 
     /// Clears `out` and fills it with every sensor sample delivered by the current time.
     pub fn poll_sensors(&mut self, out: &mut SensorEvents) {
         out.clear();
         self.sensors.drain(self.time, out);
+        self.faults.apply_to_sensors(self.time, out);
+    }
+
+    /// The injected faults.
+    pub fn faults(&self) -> &FaultSet {
+        &self.faults
+    }
+
+    /// The injected faults, to inject or clear one.
+    pub fn faults_mut(&mut self) -> &mut FaultSet {
+        &mut self.faults
+    }
+
+    /// The battery.
+    pub fn battery(&self) -> &Battery {
+        &self.battery
     }
 
     /// Current simulated time.

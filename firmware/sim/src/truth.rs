@@ -6,6 +6,7 @@
 //! at rest, `−g·e_z` in free fall); the specific force is what an ideal accelerometer reads,
 //! `f = qᵀ·(p̈ + g·e_z)` (`+g·e_z` at rest, zero in free fall).
 
+use crate::battery::BatteryState;
 use cyb_core::frames::{Attitude, Vec3};
 use cyb_core::time::TimeUs;
 use cyb_core::types::{MAX_ROTORS, VehicleState};
@@ -36,6 +37,8 @@ pub struct Truth {
     pub thrust_n: f64,
     /// Wind velocity at the vehicle, world [m/s].
     pub wind_mps: Vector3<f64>,
+    /// The battery's voltage, current and charge drawn.
+    pub battery: BatteryState,
 }
 
 impl Truth {

@@ -116,7 +116,7 @@ fn gnss_is_10_hz_50_ms_late_and_converts_back_to_the_truth_of_its_sample_time() 
 fn every_sensor_runs_at_its_rate() {
     let mut sim = Simulator::new(SimConfig::default()).unwrap();
     let mut events = SensorEvents::new();
-    let mut counts = [0usize; 6];
+    let mut counts = [0usize; 7];
     for _ in 0..2000 {
         sim.step(&scenario::disarmed());
         sim.poll_sensors(&mut events);
@@ -128,12 +128,13 @@ fn every_sensor_runs_at_its_rate() {
                 SensorEvent::Mag(_) => 3,
                 SensorEvent::Odometry(_) => 4,
                 SensorEvent::Gnss(_) => 5,
+                SensorEvent::Battery(_) => 6,
             };
             counts[k] += 1;
         }
     }
     // 2 s: IMU 1 kHz, eRPM 1 kHz (1 ms late), baro 50 Hz (10 ms late), mag 50 Hz, MoCap 200 Hz (5 ms late);
-    // GNSS is off indoors.
-    assert_eq!(counts, [2000, 1999, 99, 100, 399, 0]);
+    // GNSS is off indoors; the battery monitor 50 Hz.
+    assert_eq!(counts, [2000, 1999, 99, 100, 399, 0, 100]);
     assert_eq!(sim.sensors().dropped(), 0);
 }

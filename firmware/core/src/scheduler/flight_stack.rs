@@ -187,6 +187,7 @@ pub struct FlightStack {
     last_inner: Option<TimeUs>,
     imu: ImuSample,
     rotor_feedback: Option<RotorFeedback>,
+    battery: Option<crate::types::BatterySample>,
     reference: Reference,
     thrust_rates: ThrustRates,
     wrench: Wrench,
@@ -247,6 +248,7 @@ impl FlightStack {
             last_inner: None,
             imu: ImuSample::default(),
             rotor_feedback: None,
+            battery: None,
             reference: Reference::default(),
             thrust_rates: ThrustRates::default(),
             wrench: Wrench::default(),
@@ -586,6 +588,10 @@ impl FlightStack {
     pub fn on_rotor_feedback(&mut self, feedback: &RotorFeedback) {
         self.rotor_feedback = Some(*feedback);
     }
+    /// A battery-monitor sample (stored; the latest one is [`FlightStack::battery`]).
+    pub fn on_battery(&mut self, sample: &crate::types::BatterySample) {
+        self.battery = Some(*sample);
+    }
     /// The simulator's true state (SITL only; used by the `truth` estimator).
     pub fn on_ground_truth(&mut self, truth: &VehicleState) {
         let o = self.estimator.as_dyn_mut().on_ground_truth(truth);
@@ -845,6 +851,10 @@ impl FlightStack {
     /// The latest rotor-speed feedback.
     pub fn rotor_feedback(&self) -> Option<&RotorFeedback> {
         self.rotor_feedback.as_ref()
+    }
+    /// The latest battery-monitor sample, if one has arrived.
+    pub fn battery(&self) -> Option<&crate::types::BatterySample> {
+        self.battery.as_ref()
     }
     /// The latest rotor commands.
     pub fn commands(&self) -> &RotorCommands {

@@ -14,5 +14,5 @@ pub use command::{MAX_ROTORS, RotorCommands, ThrustRates, Wrench};
 pub use gnss_fix::{GnssFix, GnssFixType};
 pub use odometry::{Odometry, OdometrySource};
 pub use reference::{FlatOutput, Reference};
-pub use sensors::{BaroSample, ImuBias, ImuSample, MagSample, RotorFeedback};
+pub use sensors::{BaroSample, BatterySample, ImuBias, ImuSample, MagSample, RotorFeedback};
 pub use state::VehicleState;

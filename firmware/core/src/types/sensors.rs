@@ -1,4 +1,4 @@
-//! Onboard sensor samples: IMU, barometer, magnetometer and rotor-speed feedback.
+//! Onboard sensor samples: IMU, barometer, magnetometer, rotor-speed feedback and the battery monitor.
 
 use super::command::MAX_ROTORS;
 use crate::frames::{Body, Vec3};
@@ -50,4 +50,18 @@ pub struct RotorFeedback {
     pub time: TimeUs,
     /// Mechanical rotor speed, rotor order of the vehicle description [rad/s]; unused slots are zero.
     pub speed_radps: [f32; MAX_ROTORS],
+}
+
+/// One battery-monitor sample: the pack's terminal voltage and current, and the charge drawn since
+/// power-on as the monitor counts it (its current integrated over time).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct BatterySample {
+    /// Sample time.
+    pub time: TimeUs,
+    /// Terminal voltage of the pack, under load [V].
+    pub voltage_v: f32,
+    /// Current drawn from the pack [A] (positive when discharging).
+    pub current_a: f32,
+    /// Charge drawn since power-on [mAh].
+    pub consumed_mah: f32,
 }

@@ -2,7 +2,7 @@
 //! buffer.
 
 use cyb_core::time::TimeUs;
-use cyb_core::types::{BaroSample, GnssFix, ImuSample, MagSample, Odometry, RotorFeedback};
+use cyb_core::types::{BaroSample, BatterySample, GnssFix, ImuSample, MagSample, Odometry, RotorFeedback};
 
 /// One delivered sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,6 +20,8 @@ pub enum SensorEvent {
     /// GNSS receiver fix (WGS-84, NED velocity); a
     /// [`GnssAdapter`](cyb_core::sensors::GnssAdapter) turns it into world-frame odometry.
     Gnss(GnssFix),
+    /// Battery monitor: pack voltage, current and charge drawn.
+    Battery(BatterySample),
 }
 
 impl SensorEvent {
@@ -32,6 +34,7 @@ impl SensorEvent {
             SensorEvent::RotorFeedback(s) => s.time,
             SensorEvent::Odometry(s) => s.time,
             SensorEvent::Gnss(s) => s.time,
+            SensorEvent::Battery(s) => s.time,
         }
     }
 }
@@ -62,6 +65,11 @@ impl SensorEvents {
     /// The events, grouped by sensor, each sensor's in sample-time order.
     pub fn as_slice(&self) -> &[SensorEvent] {
         &self.events
+    }
+
+    /// Keeps the events `keep` returns true for, in order; `keep` may change them.
+    pub fn retain_mut(&mut self, keep: impl FnMut(&mut SensorEvent) -> bool) {
+        self.events.retain_mut(keep);
     }
 
     /// Iterates the events.

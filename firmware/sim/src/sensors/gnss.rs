@@ -115,6 +115,7 @@ mod tests {
             rotor_count: 4,
             thrust_n: 0.0,
             wind_mps: Vector3::zeros(),
+            battery: Default::default(),
         }
     }
 

@@ -1,6 +1,7 @@
 //! The vehicle's sensor suite: every channel, sampled after each physics step and drained on poll.
 
 use super::baro::{Baro, BaroConfig};
+use super::battery_monitor::{BatteryMonitor, BatteryMonitorConfig};
 use super::channel::SensorChannel;
 use super::erpm::{Erpm, ErpmConfig};
 use super::events::{SensorEvent, SensorEvents};
@@ -31,6 +32,8 @@ pub struct SensorsConfig {
     pub mocap: MoCapConfig,
     /// RTK GNSS.
     pub gnss: GnssConfig,
+    /// Battery monitor (voltage, current, charge drawn).
+    pub battery: BatteryMonitorConfig,
 }
 
 impl Default for SensorsConfig {
@@ -43,6 +46,7 @@ impl Default for SensorsConfig {
             erpm: ErpmConfig::default(),
             mocap: MoCapConfig::default(),
             gnss: GnssConfig { timing: gnss.timing.disabled(), ..gnss },
+            battery: BatteryMonitorConfig::default(),
         }
     }
 }
@@ -65,7 +69,8 @@ impl SensorsConfig {
         self.mag.timing.validate("mag")?;
         self.erpm.timing.validate("erpm")?;
         self.mocap.timing.validate("mocap")?;
-        self.gnss.timing.validate("gnss")
+        self.gnss.timing.validate("gnss")?;
+        self.battery.timing.validate("battery")
     }
 }
 
@@ -78,6 +83,7 @@ pub struct SensorSuite {
     erpm: SensorChannel<Erpm>,
     mocap: SensorChannel<MoCap>,
     gnss: SensorChannel<Gnss>,
+    battery: SensorChannel<BatteryMonitor>,
 }
 
 impl SensorSuite {
@@ -114,6 +120,11 @@ impl SensorSuite {
                 &config.gnss.timing,
                 period(&config.gnss.timing),
             ),
+            battery: SensorChannel::new(
+                BatteryMonitor,
+                &config.battery.timing,
+                period(&config.battery.timing),
+            ),
         }
     }
 
@@ -125,6 +136,7 @@ impl SensorSuite {
         self.erpm.update(truth);
         self.mocap.update(truth);
         self.gnss.update(truth);
+        self.battery.update(truth);
     }
 
     /// Appends every sample delivered by `now` to `out`, grouped by sensor.
@@ -147,6 +159,9 @@ impl SensorSuite {
         while let Some(s) = self.gnss.pop_ready(now) {
             out.push(SensorEvent::Gnss(s));
         }
+        while let Some(s) = self.battery.pop_ready(now) {
+            out.push(SensorEvent::Battery(s));
+        }
     }
 
     /// The IMU channel (for its biases and noise levels).
@@ -167,5 +182,6 @@ impl SensorSuite {
             + self.erpm.dropped()
             + self.mocap.dropped()
             + self.gnss.dropped()
+            + self.battery.dropped()
     }
 }
