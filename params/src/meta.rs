@@ -78,6 +78,8 @@ labelled_enum! {
         Supervisor = "Supervisor", "Landing detection and the automatic disarms (`SupervisorConfig`).";
         /// `MIS_*`.
         Mission = "Mission", "The takeoff, landing and transfer plans the supervisor flies (`SupervisorConfig`), and the limits an uploaded trajectory is checked against (`FeasibilityLimits`).";
+        /// `BAT_*`.
+        Battery = "Battery", "The pack the battery monitor measures: its capacity and cells, for the remaining charge in SYS_STATUS and BATTERY_STATUS.";
     }
 }
 

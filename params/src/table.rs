@@ -408,4 +408,16 @@ define_params! {
             default: d.feasibility.rate_fraction,
             "An uploaded trajectory's body rates may reach this multiple of the vehicle's limits (the controllers clamp to the limits).";
     }
+
+    group Battery {
+        BatCapacityMah = "BAT_CAPACITY_MAH", Float, [50.0, 100000.0], "mAh", reboot: false,
+            default: 1300.0,
+            "Capacity of the pack. The remaining charge SYS_STATUS and BATTERY_STATUS report is 1 − consumed/capacity, the consumed charge counted by the battery monitor since power-on (so a pack must be full at power-on).";
+        BatCells = "BAT_CELLS", Int, [1.0, 14.0], "", reboot: false,
+            default: 6.0,
+            "Cells in series; BATTERY_STATUS reports the pack voltage divided evenly over them.";
+        BatVEmpty = "BAT_V_EMPTY", Float, [2.5, 4.0], "V", reboot: false,
+            default: 3.3,
+            "Voltage of one cell under load that counts as empty. Used by the low-battery failsafe (not yet compiled in).";
+    }
 }

@@ -131,6 +131,81 @@
         <description>Rotor-speed feedback (eRPM) is arriving.</description>
       </entry>
     </enum>
+    <enum name="CYB_FAULT_KIND">
+      <description>Kinds of simulated fault, in CYB_FAULT_INJECT and CYB_FAULT_STATUS (docs/faults.md). Only a SITL injects them; a vehicle on a board refuses with CYB_FAULT_RESULT_UNSUPPORTED.</description>
+      <entry value="0" name="CYB_FAULT_KIND_SENSOR_DROPOUT">
+        <description>The sensor named by instance (CYB_FAULT_SENSOR) delivers nothing.</description>
+      </entry>
+      <entry value="1" name="CYB_FAULT_KIND_SENSOR_STUCK">
+        <description>The sensor named by instance (CYB_FAULT_SENSOR) repeats its last sample, with fresh times.</description>
+      </entry>
+      <entry value="2" name="CYB_FAULT_KIND_SENSOR_BIAS">
+        <description>magnitude is added to the sensor named by instance (CYB_FAULT_SENSOR): IMU gyro body x [rad/s], position east [m], baro altitude [m], mag body x [gauss], ESC every rotor [rad/s], battery voltage [V].</description>
+      </entry>
+      <entry value="3" name="CYB_FAULT_KIND_MOTOR">
+        <description>Motor instance (1 = rotor index 0) makes magnitude (0 = dead to 1 = healthy) of its thrust.</description>
+      </entry>
+      <entry value="4" name="CYB_FAULT_KIND_GNSS_JUMP">
+        <description>The position source (MoCap or GNSS) steps by magnitude [m] along local axis instance (0 east, 1 north, 2 up).</description>
+      </entry>
+      <entry value="5" name="CYB_FAULT_KIND_LINK_LOSS">
+        <description>The SITL drops every MAVLink byte in and out, for the duration (a link loss until cleared cannot be cleared over that link).</description>
+      </entry>
+      <entry value="6" name="CYB_FAULT_KIND_WIND_GUST">
+        <description>A gust of magnitude [m/s] along local axis instance (0 east, 1 north, 2 up), rising over 0.5 s.</description>
+      </entry>
+    </enum>
+    <enum name="CYB_FAULT_SENSOR">
+      <description>The sensors a CYB_FAULT_KIND_SENSOR_* fault hits (its instance).</description>
+      <entry value="0" name="CYB_FAULT_SENSOR_IMU">
+        <description>IMU.</description>
+      </entry>
+      <entry value="1" name="CYB_FAULT_SENSOR_POSITION">
+        <description>The position source: MoCap or GNSS.</description>
+      </entry>
+      <entry value="2" name="CYB_FAULT_SENSOR_BARO">
+        <description>Barometer.</description>
+      </entry>
+      <entry value="3" name="CYB_FAULT_SENSOR_MAG">
+        <description>Magnetometer.</description>
+      </entry>
+      <entry value="4" name="CYB_FAULT_SENSOR_ESC">
+        <description>ESC rotor-speed telemetry.</description>
+      </entry>
+      <entry value="5" name="CYB_FAULT_SENSOR_BATTERY">
+        <description>Battery monitor.</description>
+      </entry>
+    </enum>
+    <enum name="CYB_FAULT_ACTION">
+      <description>What a CYB_FAULT_INJECT asks for.</description>
+      <entry value="0" name="CYB_FAULT_ACTION_INJECT">
+        <description>Inject the fault in kind, instance, magnitude and duration, starting now.</description>
+      </entry>
+      <entry value="1" name="CYB_FAULT_ACTION_CLEAR_ALL">
+        <description>Remove every fault (the other fields are ignored).</description>
+      </entry>
+      <entry value="2" name="CYB_FAULT_ACTION_LIST">
+        <description>Report the faults held: one CYB_FAULT_STATUS with result LISTED per fault, or one with fault_count 0 (the other fields are ignored).</description>
+      </entry>
+    </enum>
+    <enum name="CYB_FAULT_RESULT">
+      <description>The answer in CYB_FAULT_STATUS.</description>
+      <entry value="0" name="CYB_FAULT_RESULT_ACCEPTED">
+        <description>The fault is injected; the STATUSTEXT that follows describes it.</description>
+      </entry>
+      <entry value="1" name="CYB_FAULT_RESULT_INVALID">
+        <description>A field is out of range (unknown kind, no such sensor, motor or axis, a magnitude beyond its limit) or the fault table is full; a STATUSTEXT says which. Nothing was injected.</description>
+      </entry>
+      <entry value="2" name="CYB_FAULT_RESULT_CLEARED">
+        <description>Every fault was removed; fault_count says how many there were.</description>
+      </entry>
+      <entry value="3" name="CYB_FAULT_RESULT_LISTED">
+        <description>One entry of a list: fault index of fault_count.</description>
+      </entry>
+      <entry value="4" name="CYB_FAULT_RESULT_UNSUPPORTED">
+        <description>This vehicle cannot inject faults (it is not a simulator).</description>
+      </entry>
+    </enum>
     <enum name="MAV_CMD">
       <entry value="51100" name="MAV_CMD_CYB_SELECT_CONTROLLER" hasLocation="false" isDestination="false">
         <description>Select the outer and/or inner controller among those compiled in (CYB_CONTROLLER_VARIANTS). Allowed in flight; the switch is bumpless. Denied with a STATUSTEXT when a variant is not compiled in.</description>
@@ -234,6 +309,29 @@
       <field type="uint8_t" name="outer" enum="CYB_OUTER_CONTROLLER">Selected outer controller.</field>
       <field type="uint8_t" name="inner" enum="CYB_INNER_CONTROLLER">Selected inner controller.</field>
       <field type="uint8_t" name="estimator" enum="CYB_ESTIMATOR">Estimator in use.</field>
+    </message>
+    <message id="51020" name="CYB_FAULT_INJECT">
+      <description>Ground station to a simulated vehicle: inject a fault, clear them all, or list them (docs/faults.md). Answered by CYB_FAULT_STATUS; every change is also announced by a STATUSTEXT. A vehicle on a board answers CYB_FAULT_RESULT_UNSUPPORTED.</description>
+      <field type="uint8_t" name="target_system">System ID.</field>
+      <field type="uint8_t" name="target_component">Component ID.</field>
+      <field type="uint8_t" name="action" enum="CYB_FAULT_ACTION">Inject, clear all, or list.</field>
+      <field type="uint8_t" name="kind" enum="CYB_FAULT_KIND">Kind of fault (INJECT only).</field>
+      <field type="uint8_t" name="instance">Which sensor (CYB_FAULT_SENSOR), motor (from 1) or axis (0 east, 1 north, 2 up), by kind; 0 for link loss.</field>
+      <field type="float" name="magnitude">How much, by kind (CYB_FAULT_KIND); 0 where unused.</field>
+      <field type="float" name="duration" units="s">How long from now; 0 until cleared.</field>
+    </message>
+    <message id="51021" name="CYB_FAULT_STATUS">
+      <description>Vehicle to ground station: the answer to CYB_FAULT_INJECT, or one fault of a list.</description>
+      <field type="uint8_t" name="target_system">System ID of the requester.</field>
+      <field type="uint8_t" name="target_component">Component ID of the requester.</field>
+      <field type="uint8_t" name="result" enum="CYB_FAULT_RESULT">Result.</field>
+      <field type="uint8_t" name="kind" enum="CYB_FAULT_KIND">The fault's kind (ACCEPTED, LISTED, and the refused request's for INVALID).</field>
+      <field type="uint8_t" name="instance">The fault's instance.</field>
+      <field type="float" name="magnitude">The fault's magnitude.</field>
+      <field type="float" name="start" units="s">Sim time the fault starts (since boot).</field>
+      <field type="float" name="remaining" units="s">Time until the fault ends; -1 until cleared.</field>
+      <field type="uint8_t" name="fault_index">Index of this fault in the list (LISTED).</field>
+      <field type="uint8_t" name="fault_count">Faults held after the request (before it, for CLEARED).</field>
     </message>
   </messages>
 </mavlink>

@@ -60,9 +60,10 @@ impl Default for EndpointConfig {
 }
 
 /// The streams and their default intervals [µs] (0 = off until requested).
-pub const DEFAULT_STREAMS: [(u32, u64); 14] = [
+pub const DEFAULT_STREAMS: [(u32, u64); 15] = [
     (HEARTBEAT_DATA::ID, 1_000_000),
     (SYS_STATUS_DATA::ID, 1_000_000),
+    (BATTERY_STATUS_DATA::ID, 500_000),
     (EXTENDED_SYS_STATE_DATA::ID, 1_000_000),
     (CURRENT_MODE_DATA::ID, 1_000_000),
     (ATTITUDE_QUATERNION_DATA::ID, 20_000),
@@ -235,6 +236,14 @@ impl Endpoint {
                     self.upload_event(e, v, now, out);
                 }
             }
+            // Fault injection is the simulator's (the SITL host answers it before the firmware
+            // sees it); the firmware itself has nothing to inject into.
+            MavMessage::CYB_FAULT_INJECT(_) => out(&MavMessage::CYB_FAULT_STATUS(CYB_FAULT_STATUS_DATA {
+                target_system: peer.system,
+                target_component: peer.component,
+                result: CybFaultResult::CYB_FAULT_RESULT_UNSUPPORTED,
+                ..Default::default()
+            })),
             _ => {}
         }
     }
@@ -632,7 +641,8 @@ impl Endpoint {
     fn message(&self, id: u32, now: TimeUs, v: &Vehicle) -> Option<MavMessage> {
         Some(match id {
             HEARTBEAT_DATA::ID => telemetry::heartbeat(v),
-            SYS_STATUS_DATA::ID => telemetry::sys_status(v),
+            SYS_STATUS_DATA::ID => telemetry::sys_status(v, now),
+            BATTERY_STATUS_DATA::ID => telemetry::battery_status(v, now)?,
             EXTENDED_SYS_STATE_DATA::ID => telemetry::extended_sys_state(v),
             CURRENT_MODE_DATA::ID => {
                 let mode = v.stack().mode();

@@ -16,6 +16,7 @@
 #[cfg(test)]
 extern crate std;
 
+pub mod battery_gauge;
 pub mod endpoint;
 pub mod modes;
 pub mod services;

@@ -1,13 +1,16 @@
 //! Telemetry: the message for each stream, built from the vehicle at the moment it is due. Every
 //! vector crosses to NED/FRD through [`cyb_protocol::ned`], nowhere else.
 
+use crate::battery_gauge;
 use crate::modes;
 use crate::vehicle::Vehicle;
 use cyb_core::estimation::eskf::Gate;
 use cyb_core::scheduler::ActivePlan;
 use cyb_core::supervisor::FlightMode;
 use cyb_core::time::TimeUs;
+use cyb_core::types::BatterySample;
 use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, OuterKind};
+use cyb_params::ParamId;
 use cyb_protocol::MavMessage;
 use cyb_protocol::dialect::*;
 use cyb_protocol::ned::{Frd, Ned, quaternion_ned_frd, variance_frd, variance_ned};
@@ -52,8 +55,9 @@ pub fn heartbeat(v: &Vehicle) -> MavMessage {
     })
 }
 
-/// SYS_STATUS: the sensors present and healthy; no battery model (its fields say unknown).
-pub fn sys_status(v: &Vehicle) -> MavMessage {
+/// SYS_STATUS: the sensors present and healthy, and the battery's voltage, current and remaining
+/// charge ([`crate::battery_gauge`]); unknown while no fresh battery sample has arrived.
+pub fn sys_status(v: &Vehicle, now: TimeUs) -> MavMessage {
     use MavSysStatusSensor as S;
     let present = S::MAV_SYS_STATUS_SENSOR_3D_GYRO
         | S::MAV_SYS_STATUS_SENSOR_3D_ACCEL
@@ -65,8 +69,13 @@ pub fn sys_status(v: &Vehicle) -> MavMessage {
         | S::MAV_SYS_STATUS_SENSOR_XY_POSITION_CONTROL
         | S::MAV_SYS_STATUS_SENSOR_Z_ALTITUDE_CONTROL
         | S::MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
-        | S::MAV_SYS_STATUS_AHRS;
+        | S::MAV_SYS_STATUS_AHRS
+        | S::MAV_SYS_STATUS_SENSOR_BATTERY;
     let mut health = present;
+    let battery = battery_gauge::fresh(v.stack().battery(), now);
+    if battery.is_none() {
+        health.remove(S::MAV_SYS_STATUS_SENSOR_BATTERY);
+    }
     if !v.stack().estimator().as_dyn().healthy() {
         health.remove(S::MAV_SYS_STATUS_AHRS | S::MAV_SYS_STATUS_SENSOR_VISION_POSITION);
     }
@@ -75,12 +84,50 @@ pub fn sys_status(v: &Vehicle) -> MavMessage {
         onboard_control_sensors_enabled: present,
         onboard_control_sensors_health: health,
         load: 0,
-        voltage_battery: u16::MAX,
-        current_battery: -1,
+        voltage_battery: battery.map_or(u16::MAX, |b| millivolts(b.voltage_v)),
+        current_battery: battery.map_or(-1, |b| centiamperes(b.current_a)),
         drop_rate_comm: 0,
-        battery_remaining: -1,
+        battery_remaining: battery.map_or(-1, |b| percent_remaining(v, b)),
         ..Default::default()
     })
+}
+
+fn millivolts(v: f32) -> u16 {
+    // Saturating: NaN becomes 0, anything past 65.534 V the largest valid value.
+    (v * 1000.0).clamp(0.0, 65534.0) as u16
+}
+
+fn centiamperes(a: f32) -> i16 {
+    (a * 100.0).clamp(0.0, f32::from(i16::MAX)) as i16
+}
+
+fn percent_remaining(v: &Vehicle, b: &BatterySample) -> i8 {
+    let p = v.params();
+    let r = battery_gauge::remaining(b, p.get(ParamId::BatCapacityMah), p.get(ParamId::BatCells));
+    (r * 100.0 + 0.5) as i8
+}
+
+/// BATTERY_STATUS of the one pack: the monitor measures the pack, not its cells, so the pack
+/// voltage is in cell 0 and the others are UINT16_MAX (the MAVLink rule). `None` while no fresh
+/// sample has arrived.
+pub fn battery_status(v: &Vehicle, now: TimeUs) -> Option<MavMessage> {
+    let b = battery_gauge::fresh(v.stack().battery(), now)?;
+    let mut voltages = [u16::MAX; 10];
+    voltages[0] = millivolts(b.voltage_v);
+    Some(MavMessage::BATTERY_STATUS(BATTERY_STATUS_DATA {
+        id: 0,
+        battery_function: MavBatteryFunction::MAV_BATTERY_FUNCTION_ALL,
+        mavtype: MavBatteryType::MAV_BATTERY_TYPE_LIPO,
+        temperature: i16::MAX,
+        voltages,
+        current_battery: centiamperes(b.current_a),
+        current_consumed: b.consumed_mah.clamp(0.0, i32::MAX as f32) as i32,
+        energy_consumed: -1,
+        battery_remaining: percent_remaining(v, b),
+        time_remaining: 0,
+        charge_state: MavBatteryChargeState::MAV_BATTERY_CHARGE_STATE_OK,
+        ..Default::default()
+    }))
 }
 
 /// EXTENDED_SYS_STATE: on the ground, taking off, in the air or landing.

@@ -234,7 +234,11 @@ mod tests {
         let e = c.open_circuit_v(1.0);
         let r = c.pack_resistance_ohm();
         assert_relative_eq!(b.state().voltage_v, e / 2.0, epsilon = 1e-9);
-        assert_relative_eq!(b.state().voltage_v * b.state().current_a, e * e / (4.0 * r), max_relative = 1e-9);
+        assert_relative_eq!(
+            b.state().voltage_v * b.state().current_a,
+            e * e / (4.0 * r),
+            max_relative = 1e-9
+        );
     }
 
     #[test]
@@ -257,7 +261,12 @@ mod tests {
     fn a_constant_current_load_empties_the_pack_in_capacity_over_current() {
         // With no resistance the terminal voltage is the OCV; a load of P = V·I held by adjusting P
         // each step draws exactly I. Empty after C/I hours.
-        let c = BatteryConfig { cell_resistance_ohm: 0.0, avionics_current_a: 0.0, efficiency: 1.0, ..Default::default() };
+        let c = BatteryConfig {
+            cell_resistance_ohm: 0.0,
+            avionics_current_a: 0.0,
+            efficiency: 1.0,
+            ..Default::default()
+        };
         let mut b = Battery::new(c);
         let i_a = 26.0; // 20 C
         let dt = 1e-3;

@@ -133,8 +133,9 @@ impl FaultSpec {
     /// The spec of a dialect request: it starts now; `duration_s` of 0 (or less, or not finite)
     /// means until cleared.
     pub fn from_wire(kind: u8, instance: u8, magnitude: f32, duration_s: f32) -> Result<Self, FaultError> {
-        let kind = FaultKind::from_u8(kind)
-            .ok_or_else(|| FaultError(format!("fault kind {kind} does not exist; kinds are 0 to 6 ({KINDS})")))?;
+        let kind = FaultKind::from_u8(kind).ok_or_else(|| {
+            FaultError(format!("fault kind {kind} does not exist; kinds are 0 to 6 ({KINDS})"))
+        })?;
         let duration_s = (duration_s.is_finite() && duration_s > 0.0).then_some(f64::from(duration_s));
         Ok(Self { kind, instance, magnitude: f64::from(magnitude), start: FaultStart::Now, duration_s })
     }
@@ -171,7 +172,9 @@ fn parse_instance(kind: FaultKind, t: &str) -> Option<u8> {
 
 fn instance_help(kind: FaultKind) -> &'static str {
     match kind {
-        k if k.is_sensor_fault() => "a sensor, imu, position (mocap, gnss), baro, mag, esc or battery (0 to 5)",
+        k if k.is_sensor_fault() => {
+            "a sensor, imu, position (mocap, gnss), baro, mag, esc or battery (0 to 5)"
+        }
         FaultKind::Motor => "a motor number from 1 (motor 1 = rotor index 0)",
         FaultKind::GnssJump | FaultKind::WindGust => "an axis, east, north or up (0 to 2)",
         _ => "none",
@@ -180,7 +183,9 @@ fn instance_help(kind: FaultKind) -> &'static str {
 
 fn magnitude_help(kind: FaultKind) -> &'static str {
     match kind {
-        FaultKind::SensorBias => "the offset (imu rad/s on gyro x, position m east, baro m, mag gauss on x, esc rad/s, battery V)",
+        FaultKind::SensorBias => {
+            "the offset (imu rad/s on gyro x, position m east, baro m, mag gauss on x, esc rad/s, battery V)"
+        }
         FaultKind::Motor => "the efficiency, 0 (dead) to 1",
         FaultKind::GnssJump => "the offset in metres",
         FaultKind::WindGust => "the speed in m/s",
@@ -218,7 +223,10 @@ mod tests {
     fn bad_specs_name_the_spec_and_what_is_allowed() {
         let e = |t: &str| FaultSpec::parse(t).unwrap_err().to_string();
         let msg = e("melt:1");
-        assert!(msg.contains("fault 'melt:1'") && msg.contains("gnss-jump") && msg.contains("KIND[:"), "{msg}");
+        assert!(
+            msg.contains("fault 'melt:1'") && msg.contains("gnss-jump") && msg.contains("KIND[:"),
+            "{msg}"
+        );
         let msg = e("dropout:lidar");
         assert!(msg.contains("'lidar'") && msg.contains("baro"), "{msg}");
         assert!(e("dropout").contains("needs an instance"));

@@ -518,7 +518,11 @@ impl FaultSet {
         let mut v = Vector3::zeros();
         for f in self.active(now).filter(|f| f.kind == FaultKind::WindGust) {
             let t = now.secs_since(f.start) as f64;
-            let rise = if t >= GUST_RISE_S { 1.0 } else { 0.5 * (1.0 - (core::f64::consts::PI * t / GUST_RISE_S).cos()) };
+            let rise = if t >= GUST_RISE_S {
+                1.0
+            } else {
+                0.5 * (1.0 - (core::f64::consts::PI * t / GUST_RISE_S).cos())
+            };
             v[usize::from(f.instance.min(2))] += f.magnitude * rise;
         }
         v

@@ -27,8 +27,8 @@
 
 use crate::aero::DragModel;
 use crate::battery::Battery;
-use crate::faults::FaultSet;
 use crate::config::{ConfigError, SimConfig};
+use crate::faults::FaultSet;
 use crate::ground::{Crash, Ground, Touchdown};
 use crate::rigid_body::{
     GRAVITY_MPS2, Loads, MassProperties, RigidBody, RigidBodyState, RkStage, linear_acceleration_mps2,

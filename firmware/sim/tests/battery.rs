@@ -32,12 +32,19 @@ fn the_monitor_reports_the_pack_at_50_hz_and_hover_draws_about_nine_amperes() {
     assert!((7.0..12.0).contains(&last.current_a), "hover current {} A", last.current_a);
     assert!((21.0..25.2).contains(&last.voltage_v), "hover voltage {} V", last.voltage_v);
     // 2 s at that current.
-    assert_relative_eq!(f64::from(last.consumed_mah), f64::from(last.current_a) * 1.98 / 3.6, max_relative = 0.02);
+    assert_relative_eq!(
+        f64::from(last.consumed_mah),
+        f64::from(last.current_a) * 1.98 / 3.6,
+        max_relative = 0.02
+    );
 }
 
 #[test]
 fn the_voltage_sags_under_load_by_the_current_times_the_resistance() {
-    let cfg = SimConfig { ground: cyb_sim::GroundConfig { enabled: false, ..Default::default() }, ..SimConfig::default() };
+    let cfg = SimConfig {
+        ground: cyb_sim::GroundConfig { enabled: false, ..Default::default() },
+        ..SimConfig::default()
+    };
     let r = cfg.battery.pack_resistance_ohm();
     let mut sim = Simulator::new(cfg).unwrap();
     let rest = *sim.battery().state();
@@ -55,7 +62,10 @@ fn the_voltage_sags_under_load_by_the_current_times_the_resistance() {
 #[test]
 fn full_throttle_empties_the_pack_in_its_capacity_over_its_current() {
     let battery = BatteryConfig::default();
-    let cfg = SimConfig { ground: cyb_sim::GroundConfig { enabled: false, ..Default::default() }, ..SimConfig::default() };
+    let cfg = SimConfig {
+        ground: cyb_sim::GroundConfig { enabled: false, ..Default::default() },
+        ..SimConfig::default()
+    };
     let mut sim = Simulator::new(cfg).unwrap();
     let full = uniform_command(1.0, 4);
     let mut steps = 0u64;
@@ -70,7 +80,8 @@ fn full_throttle_empties_the_pack_in_its_capacity_over_its_current() {
     // (Simpson's rule over the charge, 2000 panels).
     let v = &cfg.vehicle;
     let w = f64::from(v.motor.omega_max_radps);
-    let p_shaft = 4.0 * f64::from(v.motor.torque_per_thrust_m) * f64::from(v.motor.thrust_coeff_n_s2) * w.powi(3);
+    let p_shaft =
+        4.0 * f64::from(v.motor.torque_per_thrust_m) * f64::from(v.motor.thrust_coeff_n_s2) * w.powi(3);
     let r = battery.pack_resistance_ohm();
     let current = |soc: f64| {
         let e = battery.open_circuit_v(soc) - r * battery.avionics_current_a;
@@ -85,7 +96,13 @@ fn full_throttle_empties_the_pack_in_its_capacity_over_its_current() {
     let h = 1.0 / n as f64;
     let integral: f64 = (0..=n)
         .map(|k| {
-            let weight = if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+            let weight = if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             weight / current(1.0 - k as f64 * h)
         })
         .sum::<f64>()

@@ -3,7 +3,10 @@
 use crate::flight_log::{LogHeader, LoggedFlight, SitlLog, params_flown, sitl_metadata};
 use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample, time_lag};
 use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
-use crate::report::{EstimationSummary, EstimatorReport, FlightReport, IndiReport, PlantErrorsReport};
+use crate::report::{
+    BatteryReport, EstimationSummary, EstimatorReport, FlightEvent, FlightReport, IndiReport,
+    PlantErrorsReport,
+};
 use crate::sensor_feed::{SensorFeed, feed_truth};
 use crate::truth_noise::{TruthNoise, TruthPerturber};
 use cyb_core::control::outer::MpcProblem;
@@ -19,7 +22,7 @@ use cyb_endpoint::Vehicle;
 use cyb_flightlog::LogError;
 use cyb_missions::{Environment, FlightPlan, FlightPlanOptions, Mission};
 use cyb_params::ParamTable;
-use cyb_sim::{PlantErrors, SensorsConfig, SimConfig, Simulator};
+use cyb_sim::{FaultSpec, PlantErrors, SensorsConfig, SimConfig, Simulator};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -49,6 +52,8 @@ pub struct FlightOptions {
     pub position_source: Option<PositionSource>,
     /// Faults injected into the position source.
     pub odometry_faults: OdometryFaults,
+    /// Faults of the simulated world (`--fault`), placed in sim time from boot (docs/faults.md).
+    pub faults: Vec<FaultSpec>,
     /// ESKF configuration (used when the estimator is `eskf`).
     pub eskf: EskfConfig,
     /// Noise on the state the `truth` estimator receives (off by default).
@@ -84,6 +89,7 @@ impl Default for FlightOptions {
             overtime_s: 5.0,
             position_source: None,
             odometry_faults: OdometryFaults::default(),
+            faults: Vec::new(),
             eskf: EskfConfig::default(),
             truth_noise: TruthNoise::default(),
             record_trace: false,
@@ -161,6 +167,9 @@ pub enum FlightError {
     /// The simulator configuration is invalid.
     #[error("simulator: {0}")]
     Sim(String),
+    /// A fault cannot be injected.
+    #[error("--fault: {0}")]
+    Fault(cyb_sim::FaultError),
     /// The flight stack cannot be built.
     #[error("flight stack: {0}")]
     Stack(cyb_core::scheduler::StackError),
@@ -218,6 +227,16 @@ fn fly_from(
     }
     sim_config.initial.position_m = Vector3::new(start[0], start[1], 0.0);
     let mut sim = Simulator::new(sim_config).map_err(|e| FlightError::Sim(e.to_string()))?;
+    let rotor_count = sim.rotor_speeds_radps().len();
+    for spec in &options.faults {
+        let fault = spec.to_fault(sim.time(), rotor_count).map_err(FlightError::Fault)?;
+        sim.faults_mut().inject(TimeUs::ZERO, fault).map_err(FlightError::Fault)?;
+    }
+    let home_m = sim.truth_f64().position_m;
+    let mut max_distance_from_home_m: f64 = 0.0;
+    let mut max_height_m: f64 = 0.0;
+    let mut events: Vec<FlightEvent> = Vec::new();
+    let mut last_mode = FlightMode::Disarmed;
     // The nominal vehicle: the plant errors stay unknown to the flight stack.
     let vehicle = sim.config().vehicle;
     let mut stack =
@@ -328,6 +347,17 @@ fn fly_from(
         }
         step += 1;
         sim.step(&commands);
+        for n in sim.faults_mut().drain_notices() {
+            events.push(FlightEvent { time_s: n.time.as_secs_f64(), text: n.to_string() });
+        }
+        if stack.mode() != last_mode {
+            last_mode = stack.mode();
+            events
+                .push(FlightEvent { time_s: now.as_secs_f64(), text: format!("mode: {}", last_mode.name()) });
+        }
+        let p = sim.truth_f64().position_m;
+        max_distance_from_home_m = max_distance_from_home_m.max((p - home_m).xy().norm());
+        max_height_m = max_height_m.max(p.z);
 
         if let Some(t_arm) = armed_at {
             let t_plan = now.secs_since(t_arm) as f64;
@@ -445,6 +475,16 @@ fn fly_from(
         outer_fallbacks: stack.counters().outer_fallbacks,
         inner_fallbacks: stack.counters().inner_fallbacks,
         saturated_allocations: stack.counters().saturated_allocations,
+        final_mode: stack.mode().name().to_string(),
+        disarmed: !stack.mode().is_armed(),
+        max_distance_from_home_m,
+        max_height_m,
+        final_position_m: sim.truth_f64().position_m.into(),
+        battery: {
+            let b = sim.battery().state();
+            BatteryReport { voltage_v: b.voltage_v, consumed_mah: b.consumed_mah, soc: b.soc }
+        },
+        events,
     };
     let log = log.map(|l| {
         let arm_s = armed_at.map(|t| t.as_secs_f64());

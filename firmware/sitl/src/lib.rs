@@ -19,4 +19,4 @@ pub mod sensor_feed;
 pub mod truth_noise;
 
 pub use flight::{FlightError, FlightOptions, FlightOutcome, PositionSource, TraceSample, fly, fly_file};
-pub use report::{FlightReport, PlantErrorsReport};
+pub use report::{BatteryReport, FlightEvent, FlightReport, PlantErrorsReport};

@@ -67,6 +67,16 @@ struct RunArgs {
     /// every boot starts from the defaults.
     #[arg(long, value_name = "PATH")]
     param_file: Option<std::path::PathBuf>,
+    /// A fault of the simulated world, repeatable: KIND[:INSTANCE[:MAGNITUDE]][@START[+DURATION]],
+    /// e.g. motor:2:0@5+3 (motor 2 dead from 5 s for 3 s), dropout:imu@4+0.5, gnss-jump:east:5@6,
+    /// bias:baro:-2@4, link-loss@10+6, gust:north:8@5+2. Kinds: dropout, stuck, bias (sensors imu,
+    /// position, baro, mag, esc, battery), motor, gnss-jump, link-loss, gust. START is sim seconds
+    /// since boot (default now), no +DURATION lasts until cleared. See docs/faults.md.
+    #[arg(long = "fault", value_name = "SPEC", value_parser = parse_fault, allow_hyphen_values = true)]
+    faults: Vec<cyb_sim::FaultSpec>,
+    /// The battery's state of charge at boot, 0 to 1 (default full).
+    #[arg(long, value_name = "FRACTION", default_value_t = 1.0, value_parser = parse_soc)]
+    battery_soc: f64,
 }
 
 #[derive(clap::Args)]
@@ -169,6 +179,16 @@ struct FlyArgs {
     /// bytes for the same seed. An existing file is replaced, as `cyb record` replaces one.
     #[arg(long, value_name = "FILE.mcap")]
     log: Option<PathBuf>,
+    /// A fault of the simulated world, repeatable: KIND[:INSTANCE[:MAGNITUDE]][@START[+DURATION]],
+    /// e.g. motor:2:0@5+3 (motor 2 dead from 5 s for 3 s), dropout:imu@4+0.5, gnss-jump:east:5@6,
+    /// bias:baro:-2@4, link-loss@10+6, gust:north:8@5+2. Kinds: dropout, stuck, bias (sensors imu,
+    /// position, baro, mag, esc, battery), motor, gnss-jump, link-loss, gust. START is sim seconds
+    /// since boot (default now), no +DURATION lasts until cleared. See docs/faults.md.
+    #[arg(help_heading = "Faults", long = "fault", value_name = "SPEC", value_parser = parse_fault, allow_hyphen_values = true)]
+    faults: Vec<cyb_sim::FaultSpec>,
+    /// The battery's state of charge at boot, 0 to 1 (default full).
+    #[arg(long, value_name = "FRACTION", default_value_t = 1.0, value_parser = parse_soc)]
+    battery_soc: f64,
 }
 
 fn main() -> ExitCode {
@@ -220,6 +240,8 @@ fn run_run(args: RunArgs) -> Result<(), String> {
         options.duration_s = Some(d);
     }
     options.param_file = args.param_file;
+    options.faults = args.faults;
+    options.battery_soc = args.battery_soc;
     cyb_sitl::run::run(&options)
 }
 
@@ -324,6 +346,8 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         options.truth_noise.velocity_std_mps = 10.0 * std;
     }
     options.params = Some(table);
+    options.faults = args.faults.clone();
+    options.sim.battery.initial_soc = args.battery_soc;
     if let Some(path) = &args.log {
         check_log_path(path)?;
     }
@@ -386,6 +410,19 @@ fn check_log_path(path: &std::path::Path) -> Result<(), String> {
         return Err(format!("--log {}: the folder {} does not exist", path.display(), folder.display()));
     }
     Ok(())
+}
+
+/// A `--fault` spec (the error names it and says what is allowed).
+fn parse_fault(text: &str) -> Result<cyb_sim::FaultSpec, String> {
+    cyb_sim::FaultSpec::parse(text).map_err(|e| e.to_string())
+}
+
+/// A `--battery-soc` fraction.
+fn parse_soc(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        _ => Err(format!("'{text}': a state of charge from 0 (empty) to 1 (full)")),
+    }
 }
 
 /// The implementation a flag names, or `default` when the flag is absent.

@@ -237,6 +237,41 @@ pub struct FlightReport {
     pub inner_fallbacks: u32,
     /// Allocations that hit a rotor limit.
     pub saturated_allocations: u32,
+    /// The flight mode when the run ended (e.g. `disarmed`, `land`).
+    pub final_mode: String,
+    /// True when the run ended disarmed.
+    pub disarmed: bool,
+    /// Largest horizontal distance of the true position from where the vehicle started [m].
+    pub max_distance_from_home_m: f64,
+    /// Largest true height above the floor [m].
+    pub max_height_m: f64,
+    /// True position when the run ended, world ENU [m].
+    pub final_position_m: [f64; 3],
+    /// The battery when the run ended.
+    pub battery: BatteryReport,
+    /// What happened along the way, in time order: fault notices (injected, started, ended) and
+    /// mode changes, as `{time_s, text}`.
+    pub events: Vec<FlightEvent>,
+}
+
+/// The battery at the end of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BatteryReport {
+    /// Terminal voltage [V].
+    pub voltage_v: f64,
+    /// Charge drawn [mAh].
+    pub consumed_mah: f64,
+    /// True state of charge, 0 to 1.
+    pub soc: f64,
+}
+
+/// One timed event of a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FlightEvent {
+    /// Sim time [s].
+    pub time_s: f64,
+    /// What happened.
+    pub text: String,
 }
 
 impl fmt::Display for FlightReport {
@@ -298,6 +333,19 @@ impl fmt::Display for FlightReport {
             e.applied,
             e.rejected
         )?;
+        writeln!(
+            f,
+            "end       mode {}{}, {:.2} m from home at most, {:.2} m high at most; battery {:.2} V, {:.0} mAh drawn",
+            self.final_mode,
+            if self.disarmed { " (disarmed)" } else { "" },
+            self.max_distance_from_home_m,
+            self.max_height_m,
+            self.battery.voltage_v,
+            self.battery.consumed_mah
+        )?;
+        for e in &self.events {
+            writeln!(f, "event     {:7.2} s  {}", e.time_s, e.text)?;
+        }
         write!(
             f,
             "speed     {:.0}x real time ({:.1} s simulated in {:.2} s)",

@@ -1,5 +1,5 @@
 //! The simulator's sensors into the flight stack, one physics step at a time: IMU, barometer,
-//! magnetometer, rotor feedback, MoCap odometry, and GNSS fixes through the core's GNSS adapter
+//! magnetometer, rotor feedback, battery monitor, MoCap odometry, and GNSS fixes through the core's GNSS adapter
 //! (anchored at the simulator's origin, so the two worlds coincide). With the `truth` estimator the
 //! simulator's true state and IMU biases go in as well.
 
@@ -43,6 +43,7 @@ impl SensorFeed {
                 SensorEvent::Baro(s) => stack.on_baro(s),
                 SensorEvent::Mag(s) => stack.on_mag(s),
                 SensorEvent::RotorFeedback(s) => stack.on_rotor_feedback(s),
+                SensorEvent::Battery(s) => stack.on_battery(s),
                 SensorEvent::Odometry(s) => on_fix(stack, s),
                 SensorEvent::Gnss(fix) => match self.gnss.convert(fix) {
                     Ok(odom) => on_fix(stack, &odom),

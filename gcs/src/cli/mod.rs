@@ -6,6 +6,7 @@
 mod actions;
 mod ctrl;
 pub mod error;
+mod fault_cmd;
 mod log_cmd;
 mod output;
 mod params_cmd;
@@ -119,6 +120,9 @@ pub enum Command {
     /// Controllers: list what the firmware has, select the outer and inner loops.
     #[command(subcommand)]
     Ctrl(CtrlCommand),
+    /// Fault injection in a simulated vehicle (cyb-sitl): inject, clear, list (docs/faults.md).
+    #[command(subcommand)]
+    Fault(FaultCommand),
     /// Stream telemetry as lines or JSON (one object per message).
     Watch(watch::WatchArgs),
     /// Record a flight log (MCAP: the raw MAVLink stream and decoded Foxglove channels).
@@ -260,6 +264,31 @@ pub enum CtrlCommand {
     },
 }
 
+/// `cyb fault …`
+#[derive(Debug, Subcommand)]
+pub enum FaultCommand {
+    /// Inject a fault now: dropout, stuck, bias, motor, gnss-jump, link-loss or gust.
+    Inject {
+        /// Kind: dropout, stuck, bias, motor, gnss-jump, link-loss, gust.
+        kind: String,
+        /// Sensor (imu, position, baro, mag, esc, battery) for dropout/stuck/bias, motor number from
+        /// 1 for motor, axis (east, north, up) for gnss-jump and gust.
+        #[arg(long)]
+        instance: Option<String>,
+        /// Motor efficiency 0..1, bias offset (imu rad/s, position m, baro m, mag gauss, esc rad/s,
+        /// battery V), jump [m] or gust speed [m/s].
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        magnitude: f32,
+        /// How long [s]; until cleared when not given.
+        #[arg(long)]
+        duration: Option<f32>,
+    },
+    /// Remove every fault.
+    Clear,
+    /// The faults held (active or scheduled).
+    List,
+}
+
 /// Runs the command line; returns the exit code (module docs).
 pub fn main(cli: Cli) -> ExitCode {
     let out = Output::new(cli.global.json, cli.global.quiet);
@@ -293,6 +322,7 @@ async fn run(cli: &Cli, out: &Output) -> CliResult {
         Command::Hold => actions::hold(g, out).await,
         Command::Kill { yes } => actions::kill(g, out, *yes).await,
         Command::Ctrl(c) => ctrl::run(g, out, c).await,
+        Command::Fault(c) => fault_cmd::run(g, out, c).await,
         Command::Watch(a) => watch::run(g, out, a).await,
         Command::Record(a) => record_cmd::run(g, out, a).await,
         Command::Log(c) => log_cmd::run(out, c),

@@ -50,7 +50,9 @@ fn count(events: &SensorEvents, sensor: SensorId) -> usize {
 #[test]
 fn a_dropout_removes_the_sensor_s_samples_only_in_its_window() {
     let (mut a, mut b) = (sim(SimConfig::default()), sim(SimConfig::default()));
-    a.faults_mut().inject(TimeUs(0), fault(FaultKind::SensorDropout, SensorId::Imu as u8, 0.0, 0.2, Some(0.3))).unwrap();
+    a.faults_mut()
+        .inject(TimeUs(0), fault(FaultKind::SensorDropout, SensorId::Imu as u8, 0.0, 0.2, Some(0.3)))
+        .unwrap();
     let (mut inside, mut outside) = (0, 0);
     twin_run(&mut a, &mut b, 1.0, |t, ea, eb| {
         let (na, nb) = (count(ea, SensorId::Imu), count(eb, SensorId::Imu));
@@ -70,7 +72,9 @@ fn a_dropout_removes_the_sensor_s_samples_only_in_its_window() {
 #[test]
 fn a_stuck_sensor_repeats_its_last_value_with_fresh_times() {
     let (mut a, mut b) = (sim(SimConfig::default()), sim(SimConfig::default()));
-    a.faults_mut().inject(TimeUs(0), fault(FaultKind::SensorStuck, SensorId::Imu as u8, 0.0, 0.3, Some(0.2))).unwrap();
+    a.faults_mut()
+        .inject(TimeUs(0), fault(FaultKind::SensorStuck, SensorId::Imu as u8, 0.0, 0.3, Some(0.2)))
+        .unwrap();
     let mut held = None;
     let mut stuck_samples = 0;
     twin_run(&mut a, &mut b, 0.8, |t, ea, eb| {
@@ -103,15 +107,23 @@ fn a_bias_adds_its_offset_to_each_sensor() {
     ];
     for (sensor, bias) in cases {
         let (mut a, mut b) = (sim(SimConfig::default()), sim(SimConfig::default()));
-        a.faults_mut().inject(TimeUs(0), fault(FaultKind::SensorBias, sensor as u8, bias, 0.1, None)).unwrap();
+        a.faults_mut()
+            .inject(TimeUs(0), fault(FaultKind::SensorBias, sensor as u8, bias, 0.1, None))
+            .unwrap();
         let mut seen = 0;
         twin_run(&mut a, &mut b, 0.5, |t, ea, eb| {
             for (x, y) in ea.iter().zip(eb.iter()).filter(|(x, _)| SensorId::of(x) == sensor) {
                 let d = match (x, y) {
                     (SensorEvent::Baro(x), SensorEvent::Baro(y)) => f64::from(x.altitude_m - y.altitude_m),
-                    (SensorEvent::Imu(x), SensorEvent::Imu(y)) => f64::from((x.gyro_radps - y.gyro_radps).x()),
-                    (SensorEvent::Mag(x), SensorEvent::Mag(y)) => f64::from((x.field_gauss - y.field_gauss).x()),
-                    (SensorEvent::Battery(x), SensorEvent::Battery(y)) => f64::from(x.voltage_v - y.voltage_v),
+                    (SensorEvent::Imu(x), SensorEvent::Imu(y)) => {
+                        f64::from((x.gyro_radps - y.gyro_radps).x())
+                    }
+                    (SensorEvent::Mag(x), SensorEvent::Mag(y)) => {
+                        f64::from((x.field_gauss - y.field_gauss).x())
+                    }
+                    (SensorEvent::Battery(x), SensorEvent::Battery(y)) => {
+                        f64::from(x.voltage_v - y.voltage_v)
+                    }
                     (SensorEvent::RotorFeedback(x), SensorEvent::RotorFeedback(y)) => {
                         assert_eq!(x.speed_radps[4], 0.0, "unused slots stay zero");
                         f64::from(x.speed_radps[3] - y.speed_radps[3])
@@ -163,7 +175,11 @@ fn a_dead_motor_stops_its_rotor_and_a_weak_one_scales_its_thrust() {
     assert!(wa[0] < 1.0, "dead rotor at {} rad/s", wa[0]);
     assert_relative_eq!(wa[2], 0.7 * wb[2], max_relative = 1e-3);
     assert_eq!(wa[1], wb[1]);
-    assert_relative_eq!(a.rotors().thrust_n(2, wa[2]), 0.49 * b.rotors().thrust_n(2, wb[2]), max_relative = 2e-3);
+    assert_relative_eq!(
+        a.rotors().thrust_n(2, wa[2]),
+        0.49 * b.rotors().thrust_n(2, wb[2]),
+        max_relative = 2e-3
+    );
 }
 
 #[test]

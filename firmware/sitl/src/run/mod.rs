@@ -3,9 +3,13 @@
 //! The vehicle boots on the ground, disarmed, and waits for commands: arm, takeoff, a trajectory
 //! upload and start, hold, land. Every physics step (1 kHz) the loop delivers the sensor samples
 //! due, ticks the [`Vehicle`] (which applies any new parameter version first), steps the simulator,
-//! and polls the [`Endpoint`]; received bytes are read every step too. The loop sleeps to keep sim
+//! and polls the [`Endpoint`]; received bytes are read every step too. Fault requests
+//! (CYB_FAULT_INJECT, MAV_CMD_INJECT_FAILURE) are answered here, before the endpoint
+//! ([`fault_requests`]); every fault change goes out as a STATUSTEXT, and a link-loss fault drops
+//! every byte in and out. The loop sleeps to keep sim
 //! time on the wall clock and never bursts to catch up by more than [`MAX_CATCH_UP_STEPS`].
 
+pub mod fault_requests;
 pub mod link;
 pub mod param_file;
 pub(crate) mod sim_state;
@@ -13,13 +17,14 @@ pub(crate) mod sim_state;
 use crate::PositionSource;
 use crate::sensor_feed::{SensorFeed, feed_truth};
 use cyb_core::scheduler::StackConfig;
+use cyb_core::time::TimeUs;
 use cyb_core::variants::EstimatorKind;
 use cyb_core::vehicle::VehicleParams;
 use cyb_endpoint::{Endpoint, EndpointConfig, Vehicle};
 use cyb_params::{ParamId, ParamTable};
 use cyb_protocol::dialect::MavSeverity;
 use cyb_protocol::framing::Encoder;
-use cyb_sim::{SensorsConfig, SimConfig, Simulator};
+use cyb_sim::{FaultSpec, NoticeKind, SensorsConfig, SimConfig, Simulator};
 use link::{Link, LinkSpec};
 use std::io::Write;
 use std::time::{Duration, Instant};
@@ -55,6 +60,10 @@ pub struct RunOptions {
     /// `emulate_solve_delay` is on, so each MPC command takes effect `MPC_SOLVE_US` after its solve
     /// starts, as on the board.
     pub stack: StackConfig,
+    /// Faults injected at boot (`--fault`), each with its own window (docs/faults.md).
+    pub faults: Vec<FaultSpec>,
+    /// The battery's state of charge at boot, 0 to 1.
+    pub battery_soc: f64,
 }
 
 impl Default for RunOptions {
@@ -70,6 +79,8 @@ impl Default for RunOptions {
             speed: 1.0,
             param_file: None,
             stack: StackConfig { emulate_solve_delay: true, ..StackConfig::default() },
+            faults: Vec::new(),
+            battery_soc: 1.0,
         }
     }
 }
@@ -77,12 +88,18 @@ impl Default for RunOptions {
 /// Runs the vehicle until `duration_s` (or for ever). Prints one line per link on stdout.
 pub fn run(options: &RunOptions) -> Result<(), String> {
     let mut sim_config = SimConfig { seed: options.seed, ..SimConfig::default() };
+    sim_config.battery.initial_soc = options.battery_soc;
     if options.position_source == PositionSource::Gnss {
         let d = SensorsConfig::outdoor();
         sim_config.sensors.mocap = d.mocap;
         sim_config.sensors.gnss.timing = d.gnss.timing;
     }
     let mut sim = Simulator::new(sim_config).map_err(|e| e.to_string())?;
+    let rotor_count = sim.rotor_speeds_radps().len();
+    for spec in &options.faults {
+        let fault = spec.to_fault(sim.time(), rotor_count).map_err(|e| format!("--fault: {e}"))?;
+        sim.faults_mut().inject(TimeUs::ZERO, fault).map_err(|e| format!("--fault: {e}"))?;
+    }
     let vehicle_params: VehicleParams = sim.config().vehicle;
     let mut table = ParamTable::new(&vehicle_params);
     let stdout = std::io::stdout();
@@ -140,7 +157,25 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
             for l in links.iter_mut() {
                 l.receive(|h, m| inbox.push((h, m)));
             }
+            // A link-loss fault drops every byte in and out (the received ones here, the sent
+            // ones below).
+            let link_up = !sim.faults().link_lost(now);
+            if !link_up {
+                inbox.clear();
+            }
             for (h, m) in inbox.drain(..) {
+                if let Some(done) = fault_requests::handle(&mut sim, config.system_id, &h, &m) {
+                    for reply in &done.replies {
+                        let frame = encoder.encode(reply);
+                        for l in links.iter_mut() {
+                            l.send(frame.raw_bytes());
+                        }
+                    }
+                    if let Some(why) = done.refusal {
+                        endpoint.say(MavSeverity::MAV_SEVERITY_WARNING, format_args!("{why}"));
+                    }
+                    continue;
+                }
                 endpoint.handle(now, &h, &m, &mut vehicle, &mut |out| {
                     let frame = encoder.encode(out);
                     for l in links.iter_mut() {
@@ -155,13 +190,24 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
             }
             let (commands, _) = vehicle.tick(now);
             sim.step(&commands);
+            for notice in sim.faults_mut().drain_notices() {
+                let severity = match notice.what {
+                    NoticeKind::Started => MavSeverity::MAV_SEVERITY_WARNING,
+                    _ => MavSeverity::MAV_SEVERITY_NOTICE,
+                };
+                endpoint.say(severity, format_args!("{notice}"));
+                let _ = writeln!(stdout.lock(), "{:.2} s: {notice}", now.as_secs_f64());
+            }
             endpoint.poll(now, &mut vehicle, &mut |out| {
+                if !link_up {
+                    return;
+                }
                 let frame = encoder.encode(out);
                 for l in links.iter_mut() {
                     l.send(frame.raw_bytes());
                 }
             });
-            if now.0.is_multiple_of(SIM_STATE_INTERVAL_US) {
+            if link_up && now.0.is_multiple_of(SIM_STATE_INTERVAL_US) {
                 let frame = encoder.encode(&sim_state::sim_state(&sim));
                 for l in links.iter_mut() {
                     l.send(frame.raw_bytes());
