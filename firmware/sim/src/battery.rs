@@ -35,8 +35,8 @@ pub const LIPO_OCV_PER_CELL_V: [f64; 11] = [3.30, 3.60, 3.70, 3.75, 3.79, 3.83, 
 /// The default is a 6S 1300 mAh pack (the reference vehicle's configuration is a 6S racer,
 /// `batt_nominal_v: 23.0` in the reference `sakura_vicon.yaml`; 1300 mAh is a common 6S size for a
 /// 0.6 kg five-inch quadrotor), 3 mΩ per cell (18 mΩ for the pack), motors and ESCs 75 % efficient, 0.5 A of avionics.
-/// Hovering the reference vehicle draws about 9 A (some 8 min on a full pack); full throttle on
-/// every rotor draws about 250 A.
+/// Hovering the reference vehicle draws 8.6 A (9 min to empty); full throttle on every rotor
+/// draws 225 A from a full pack, rising to 350 A as the voltage falls, and empties it in 18 s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BatteryConfig {
     /// Cells in series, 1 to 14.

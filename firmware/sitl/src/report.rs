@@ -337,7 +337,7 @@ impl fmt::Display for FlightReport {
             f,
             "end       mode {}{}, {:.2} m from home at most, {:.2} m high at most; battery {:.2} V, {:.0} mAh drawn",
             self.final_mode,
-            if self.disarmed { " (disarmed)" } else { "" },
+            if self.disarmed { "" } else { " (still armed)" },
             self.max_distance_from_home_m,
             self.max_height_m,
             self.battery.voltage_v,
