@@ -448,3 +448,54 @@ fn a_stack_built_elsewhere_flies_as_built_until_its_table_changes() {
     assert_eq!(v.tick(TimeUs(51_000)).1, Applied::Retuned);
     assert_eq!(v.stack().config().mpc.weights.contour, 300.0);
 }
+
+#[test]
+fn fault_injection_is_refused_as_unsupported_by_the_firmware() {
+    let mut r = Rig::new();
+    r.send(MavMessage::CYB_FAULT_INJECT(CYB_FAULT_INJECT_DATA {
+        target_system: 1,
+        target_component: 1,
+        kind: CybFaultKind::CYB_FAULT_KIND_MOTOR,
+        instance: 1,
+        ..Default::default()
+    }));
+    let replies: Vec<_> = r
+        .take()
+        .into_iter()
+        .filter_map(|m| match m {
+            MavMessage::CYB_FAULT_STATUS(s) => Some(s),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(replies.len(), 1);
+    assert_eq!(replies[0].result, CybFaultResult::CYB_FAULT_RESULT_UNSUPPORTED);
+    assert_eq!((replies[0].target_system, replies[0].target_component), (255, 190));
+}
+
+#[test]
+fn the_battery_is_reported_while_its_samples_are_fresh() {
+    let mut r = Rig::new();
+    let sample = |t: TimeUs| cyb_core::types::BatterySample {
+        time: t,
+        voltage_v: 24.3,
+        current_a: 8.5,
+        consumed_mah: 130.0,
+    };
+    r.v.stack_mut().on_battery(&sample(r.now));
+    r.run(2100);
+    let sys: Vec<_> = r
+        .take()
+        .into_iter()
+        .filter_map(|m| match m {
+            MavMessage::SYS_STATUS(s) => Some(s),
+            _ => None,
+        })
+        .collect();
+    // The first SYS_STATUS (at boot) has the fresh sample; the one 2 s later (over 1 s old) none.
+    let first = sys.first().expect("a SYS_STATUS");
+    assert_eq!((first.voltage_battery, first.current_battery), (24300, 850));
+    // 130 of 1300 mAh drawn: 90 %; 24.3 V over 6 cells is 4.05 V, 88.75 % on the curve, which wins.
+    assert_eq!(first.battery_remaining, 89);
+    let last = sys.last().unwrap();
+    assert_eq!((last.voltage_battery, last.battery_remaining), (u16::MAX, -1));
+}
