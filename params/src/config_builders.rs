@@ -15,6 +15,7 @@ use cyb_core::estimation::eskf::{
     AlignmentConfig, BaroConfig, GateConfig, HealthConfig, MagConfig, OdometryNoiseFloor, ProcessNoise,
 };
 use cyb_core::scheduler::{Selection, StackConfig};
+use cyb_core::sensors::BatteryPack;
 use cyb_core::supervisor::failsafe::GeofenceBox;
 use cyb_core::supervisor::{FailsafeConfig, SupervisorConfig};
 use cyb_core::trajectory::feasibility::FeasibilityLimits;
@@ -270,6 +271,8 @@ impl ParamSnapshot {
         config.estimate_timeout_s = self.get(P::FsEstTimeout);
         config.supervisor = self.supervisor_config();
         config.failsafe = self.failsafe_config();
+        config.battery =
+            BatteryPack { capacity_mah: self.get(P::BatCapacityMah), cells: self.get(P::BatCells) };
         config.geometric_gains = self.configured_geometric_gains();
         config.inner.pid = self.pid_gains();
         config.inner.indi = self.indi_config().map_err(Conflict::Indi)?;

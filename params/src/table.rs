@@ -472,4 +472,13 @@ define_params! {
             default: d.feasibility.rate_fraction,
             "An uploaded trajectory's body rates may reach this multiple of the vehicle's limits (the controllers clamp to the limits).";
     }
+
+    group Battery {
+        BatCapacityMah = "BAT_CAPACITY_MAH", Float, [50.0, 100000.0], "mAh", reboot: false,
+            default: d.stack.battery.capacity_mah,
+            "Capacity of the pack. The remaining charge (SYS_STATUS, BATTERY_STATUS, the FS_BAT_PCT failsafe) is the smaller of 1 − consumed/capacity, counted by the battery monitor since power-on, and the charge a LiPo cell's curve gives for the loaded cell voltage.";
+        BatCells = "BAT_CELLS", Int, [1.0, 14.0], "", reboot: false,
+            default: d.stack.battery.cells,
+            "Cells in series: the cell voltage the gauge and the FS_BAT_CELL_V failsafe read is the pack voltage over them.";
+    }
 }

@@ -50,6 +50,8 @@ pub struct StackConfig {
     pub supervisor: SupervisorConfig,
     /// Failsafe thresholds and actions.
     pub failsafe: FailsafeConfig,
+    /// The battery pack, for the remaining-charge estimate.
+    pub battery: crate::sensors::BatteryPack,
     /// Gains of the geometric controller, as the outer loop and as the fallback; `None` takes the
     /// set matched to the inner loop ([`GeometricGains::matched_to`]).
     pub geometric_gains: Option<GeometricGains>,
@@ -71,6 +73,7 @@ impl Default for StackConfig {
             estimate_timeout_s: 0.1,
             supervisor: SupervisorConfig::default(),
             failsafe: FailsafeConfig::default(),
+            battery: crate::sensors::BatteryPack::default(),
             geometric_gains: None,
             inner: InnerTuning::default(),
             allocation: WlsConfig::default(),
@@ -195,6 +198,7 @@ pub struct FlightStack {
     last_inner: Option<TimeUs>,
     imu: ImuSample,
     rotor_feedback: Option<RotorFeedback>,
+    battery: Option<crate::types::BatterySample>,
     reference: Reference,
     thrust_rates: ThrustRates,
     wrench: Wrench,
@@ -279,6 +283,7 @@ impl FlightStack {
             last_inner: None,
             imu: ImuSample::default(),
             rotor_feedback: None,
+            battery: None,
             reference: Reference::default(),
             thrust_rates: ThrustRates::default(),
             wrench: Wrench::default(),
@@ -566,6 +571,7 @@ impl FlightStack {
         self.config.inner = config.inner;
         self.config.supervisor = config.supervisor;
         self.config.failsafe = config.failsafe;
+        self.config.battery = config.battery;
         self.config.estimate_timeout_s = config.estimate_timeout_s;
         self.supervisor.set_config(config.supervisor);
         Ok(())
@@ -654,6 +660,10 @@ impl FlightStack {
     /// Rotor-speed feedback.
     pub fn on_rotor_feedback(&mut self, feedback: &RotorFeedback) {
         self.rotor_feedback = Some(*feedback);
+    }
+    /// A battery-monitor sample (stored; the latest one is [`FlightStack::battery`]).
+    pub fn on_battery(&mut self, sample: &crate::types::BatterySample) {
+        self.battery = Some(*sample);
     }
     /// The simulator's true state (SITL only; used by the `truth` estimator).
     pub fn on_ground_truth(&mut self, truth: &VehicleState) {
@@ -924,6 +934,10 @@ impl FlightStack {
     /// The latest rotor-speed feedback.
     pub fn rotor_feedback(&self) -> Option<&RotorFeedback> {
         self.rotor_feedback.as_ref()
+    }
+    /// The latest battery-monitor sample, if one has arrived.
+    pub fn battery(&self) -> Option<&crate::types::BatterySample> {
+        self.battery.as_ref()
     }
     /// The latest rotor commands.
     pub fn commands(&self) -> &RotorCommands {

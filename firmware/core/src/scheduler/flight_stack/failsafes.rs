@@ -11,6 +11,7 @@ use super::{ActivePlan, FlightStack};
 use crate::frames::Vec3;
 use crate::graph::Trajectory;
 use crate::scheduler::attitude_only::level_descent;
+use crate::sensors::battery_gauge;
 use crate::supervisor::failsafe::{BatteryLevel, Observations};
 use crate::supervisor::{CommandRefusal, FailsafeAction, FailsafeEvent, FailsafeKind, FlightMode};
 use crate::time::TimeUs;
@@ -76,7 +77,7 @@ impl FlightStack {
     fn observations(&self, now: TimeUs, state: &VehicleState) -> Observations {
         let mode = self.supervisor.mode();
         let position = self.estimator.as_dyn().position_health();
-        let battery = self.battery_level();
+        let battery = self.battery_level(now);
         Observations {
             flying: mode.is_flying(),
             gcs_silence_s: self.failsafe.last_gcs.map(|t| now.secs_since(t)),
@@ -110,9 +111,15 @@ impl FlightStack {
         libm::acosf(if cos.is_finite() { cos.clamp(-1.0, 1.0) } else { -1.0 })
     }
 
-    /// The battery as the failsafe sees it (none until a reading arrives).
-    fn battery_level(&self) -> Option<BatteryLevel> {
-        None
+    /// The battery as the failsafe sees it: none until a reading arrives, and none once the
+    /// latest is stale (a silent monitor is not a low battery).
+    fn battery_level(&self, now: TimeUs) -> Option<BatteryLevel> {
+        let pack = &self.config.battery;
+        let b = battery_gauge::fresh(self.battery.as_ref(), now)?;
+        Some(BatteryLevel {
+            cell_voltage_v: b.voltage_v / pack.cells.max(1.0),
+            remaining_fraction: Some(battery_gauge::remaining(b, pack)),
+        })
     }
 
     /// Checks the failsafe conditions at `now` and carries out what they raise.
