@@ -166,8 +166,8 @@ fn malformed_toml_is_reported_with_line_and_column() {
 fn an_unknown_name_is_reported_with_the_closest_known_one() {
     let p = one_problem("\nINDI_RATE_KX = 100\n", 2, &["INDI_RATE_KX", "did you mean INDI_RATE_K_X?"]);
     assert_eq!(p, Problem::UnknownName { name: "INDI_RATE_KX".into(), suggestion: Some(P::IndiRateKx) });
-    let p = one_problem("BATTERY_CELLS = 4\n", 1, &["no parameter is named 'BATTERY_CELLS'"]);
-    assert_eq!(p, Problem::UnknownName { name: "BATTERY_CELLS".into(), suggestion: None });
+    let p = one_problem("SERVO_TRIM_PITCH = 4\n", 1, &["no parameter is named 'SERVO_TRIM_PITCH'"]);
+    assert_eq!(p, Problem::UnknownName { name: "SERVO_TRIM_PITCH".into(), suggestion: None });
     assert!(!format!("{p}").contains("did you mean"));
 }
 
@@ -335,6 +335,6 @@ fn render_writes_integers_as_integers_and_floats_as_floats() {
         let is_float = value.contains(['.', 'e']);
         assert_eq!(is_float, m.ty == ParamType::Float, "{line}");
     }
-    assert_eq!(text.matches("\n# --- ").count() + usize::from(text.starts_with("# --- ")), 12);
+    assert_eq!(text.matches("\n# --- ").count() + usize::from(text.starts_with("# --- ")), 13);
     assert_eq!(COUNT, parse_ok(&text).len());
 }
