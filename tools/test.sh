@@ -37,6 +37,11 @@ step "tests"
 step "doc tests"
 cargo test --workspace --doc --quiet
 
+step "fuzzing smoke pass: every cargo-fuzz target over its committed corpus, then 10 s of fuzzing each (nightly, ASan)"
+# Installs cargo-fuzz and the nightly toolchain when missing; builds into fuzz/target. The corpus is
+# also replayed on stable by the tests above (cyb-fuzz-harness). docs/fuzzing.md.
+fuzz/smoke.sh 10
+
 step "reference missions against the acceptance bar (release): ESKF, then truth"
 cargo run --quiet --release -p cyb-tools --bin cyb-sweep -- --check
 cargo run --quiet --release -p cyb-tools --bin cyb-sweep -- --check --estimator truth
