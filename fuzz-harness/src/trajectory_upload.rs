@@ -90,6 +90,8 @@ struct Gcs {
     /// The last segment request: (id, seq).
     requested: Option<(u32, u16)>,
     ticks: u32,
+    /// ACCEPTED acks seen.
+    accepted: usize,
 }
 
 impl Gcs {
@@ -203,6 +205,7 @@ impl Gcs {
                 _ => {}
             }
         }
+        self.accepted += accepted.len();
         let now = self.rig.vehicle.stack().trajectory();
         for crc in &accepted {
             let Some(planned) = self.by_crc.get(crc) else {
@@ -242,9 +245,21 @@ fn flip(m: &mut CYB_TRAJECTORY_SEGMENT_DATA, byte: u8) {
 
 /// The ops in `data`, then a second of ticks so any check in progress ends (module docs).
 pub fn run(data: &[u8]) {
+    run_counting(data);
+}
+
+/// [`run`], returning how many ACCEPTED acks the vehicle sent (how often the invariant's
+/// interesting half was exercised).
+pub fn run_counting(data: &[u8]) -> usize {
     let mut u = Unstructured::new(data);
-    let mut gcs =
-        Gcs { rig: Rig::new(), plans: HashMap::new(), by_crc: HashMap::new(), requested: None, ticks: 0 };
+    let mut gcs = Gcs {
+        rig: Rig::new(),
+        plans: HashMap::new(),
+        by_crc: HashMap::new(),
+        requested: None,
+        ticks: 0,
+        accepted: 0,
+    };
     while !u.is_empty() {
         let Ok(op) = Op::arbitrary(&mut u) else { break };
         let before = gcs.rig.vehicle.stack().trajectory().cloned();
@@ -255,6 +270,7 @@ pub fn run(data: &[u8]) {
     gcs.ticks = 0;
     gcs.tick(1000);
     gcs.check(&before, &Op::Run(0));
+    gcs.accepted
 }
 
 #[cfg(test)]
@@ -264,8 +280,14 @@ mod tests {
     /// A clean upload of three segments is loaded, exactly.
     #[test]
     fn a_clean_upload_loads_exactly_what_was_planned() {
-        let mut gcs =
-            Gcs { rig: Rig::new(), plans: HashMap::new(), by_crc: HashMap::new(), requested: None, ticks: 0 };
+        let mut gcs = Gcs {
+            rig: Rig::new(),
+            plans: HashMap::new(),
+            by_crc: HashMap::new(),
+            requested: None,
+            ticks: 0,
+            accepted: 0,
+        };
         for op in [
             Op::Begin { id: 1, count: 3, shape: 2, true_crc: true, flags: 0, other: false },
             Op::Rest { id: 1, from: 0 },
@@ -284,8 +306,14 @@ mod tests {
     /// A wrong CRC is never loaded.
     #[test]
     fn a_wrong_crc_loads_nothing() {
-        let mut gcs =
-            Gcs { rig: Rig::new(), plans: HashMap::new(), by_crc: HashMap::new(), requested: None, ticks: 0 };
+        let mut gcs = Gcs {
+            rig: Rig::new(),
+            plans: HashMap::new(),
+            by_crc: HashMap::new(),
+            requested: None,
+            ticks: 0,
+            accepted: 0,
+        };
         for op in [
             Op::Begin { id: 1, count: 3, shape: 2, true_crc: false, flags: 0, other: false },
             Op::Rest { id: 1, from: 0 },

@@ -59,6 +59,16 @@ fn trajectory_upload_corpus() {
     replay("trajectory_upload", cyb_fuzz_harness::trajectory_upload::run);
 }
 
+/// The upload corpus reaches accepted uploads, so the invariant about what gets loaded is exercised.
+#[test]
+fn the_upload_corpus_gets_uploads_accepted() {
+    let accepted: usize = corpus("trajectory_upload")
+        .iter()
+        .map(|(_, b)| cyb_fuzz_harness::trajectory_upload::run_counting(b))
+        .sum();
+    assert!(accepted > 0, "no committed trajectory_upload input gets an upload accepted");
+}
+
 /// The seeds built in code (`cyb_fuzz_harness::seeds`) are in the corpus as they are built now.
 #[test]
 fn the_built_seeds_are_committed() {
