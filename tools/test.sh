@@ -37,7 +37,7 @@ step "tests"
 step "doc tests"
 cargo test --workspace --doc --quiet
 
-step "fuzzing smoke pass: every cargo-fuzz target over its committed corpus, then 10 s of fuzzing each (nightly, ASan)"
+step "fuzzing smoke pass: every cargo-fuzz target over its committed corpus, then 10 s of fuzzing each (nightly)"
 # Installs cargo-fuzz and the nightly toolchain when missing; builds into fuzz/target. The corpus is
 # also replayed on stable by the tests above (cyb-fuzz-harness). docs/fuzzing.md.
 fuzz/smoke.sh 10

@@ -246,6 +246,7 @@ impl ParamSnapshot {
             flip_time_s: self.get(P::FsFlipTime),
             crash_accel_mps2: self.get(P::FsCrashAcc),
             crash_min_speed_mps: self.get(P::FsCrashSpd),
+            imu_stuck_s: self.get(P::FsImuStuck),
             descent_speed_mps: self.get(P::FsDescentSpd),
         }
     }

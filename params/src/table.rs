@@ -399,6 +399,9 @@ define_params! {
         FsCrashSpd = "FS_CRASH_SPD", Float, [0.5, 20.0], "m/s", reboot: false,
             default: d.stack.failsafe.crash_min_speed_mps,
             "Slowest estimated speed at which an impact counts as a crash (a touchdown's contact is slower, and can be as sharp).";
+        FsImuStuck = "FS_IMU_STUCK", Float, [0.005, 5.0], "s", reboot: false,
+            default: d.stack.failsafe.imu_stuck_s,
+            "How long the IMU may repeat one sample bit for bit before it counts as stuck: the vehicle disarms (nothing is left to fly on).";
         FsDescentSpd = "FS_DESCENT_SPD", Float, [0.2, 3.0], "m/s", reboot: false,
             default: d.stack.failsafe.descent_speed_mps,
             "Descent speed of the failsafe descent on attitude alone.";

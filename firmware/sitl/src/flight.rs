@@ -178,6 +178,9 @@ pub enum FlightError {
     Log(LogError),
 }
 
+/// How long a run goes on after the simulator's crash [s].
+const POST_CRASH_S: f32 = 1.0;
+
 /// Loads, plans and flies the mission at `path`.
 pub fn fly_file(path: &Path, options: &FlightOptions) -> Result<FlightOutcome, FlightError> {
     let mission = cyb_missions::load(path)?;
@@ -386,7 +389,10 @@ fn fly_from(
         }
 
         let flight_over = armed_at.is_some() && stack.mode() == FlightMode::Disarmed;
-        if sim.crash().is_some() || flight_over || now >= deadline {
+        // After a crash the run goes on for a moment, as the vehicle would: the stack sees the
+        // impact (or the vehicle on its side) and disarms.
+        let crash_over = sim.crash().is_some_and(|c| now.secs_since(c.time) >= POST_CRASH_S);
+        if crash_over || flight_over || now >= deadline {
             break;
         }
     }

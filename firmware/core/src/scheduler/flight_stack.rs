@@ -222,6 +222,8 @@ struct FailsafeState {
     action: FailsafeAction,
     /// The ground station's last heartbeat.
     last_gcs: Option<TimeUs>,
+    /// Since when the IMU has repeated the same sample.
+    imu_repeating_since: Option<TimeUs>,
     /// Since when every position fix has been refused by the gate.
     refusing_since: Option<TimeUs>,
     /// Failed outer steps in a row.
@@ -633,6 +635,12 @@ impl FlightStack {
 
     /// An IMU sample.
     pub fn on_imu(&mut self, imu: &ImuSample) {
+        let same = imu.gyro_radps == self.imu.gyro_radps && imu.accel_mps2 == self.imu.accel_mps2;
+        if same && self.imu.time != TimeUs::ZERO {
+            self.failsafe.imu_repeating_since.get_or_insert(self.imu.time);
+        } else {
+            self.failsafe.imu_repeating_since = None;
+        }
         self.imu = *imu;
         let o = self.estimator.as_dyn_mut().on_imu(imu);
         self.counters.imu.record(o);

@@ -91,6 +91,7 @@ impl FlightStack {
             thrust_axis_error_rad: self.thrust_axis_error_rad(state),
             specific_force_mps2: self.imu.accel_mps2.norm(),
             speed_mps: state.velocity_mps.norm(),
+            imu_repeated_s: self.failsafe.imu_repeating_since.map_or(0.0, |t| self.imu.time.secs_since(t)),
         }
     }
 
@@ -285,15 +286,35 @@ mod tests {
         }
     }
 
-    /// Feeds the truth `s` and a level IMU sample reading `accel` [m/s²] up, then ticks.
+    /// Feeds the truth `s` and a level IMU sample reading `accel` [m/s²] up (with a little noise,
+    /// as a working IMU has), then ticks.
     fn step(st: &mut FlightStack, s: VehicleState, accel: f32) {
+        step_imu(st, s, accel, (s.time.0 / 1000 % 7) as f32 * 1e-4);
+    }
+
+    fn step_imu(st: &mut FlightStack, s: VehicleState, accel: f32, gyro_x: f32) {
         st.on_ground_truth(&s);
         st.on_imu(&ImuSample {
             time: s.time,
+            gyro_radps: Vec3::new(gyro_x, 0.0, 0.0),
             accel_mps2: Vec3::new(0.0, 0.0, accel),
-            ..ImuSample::default()
         });
         st.tick(s.time);
+    }
+
+    #[test]
+    fn a_stuck_imu_disarms_after_its_time() {
+        let mut st = holding(StackConfig::default());
+        for k in 10_001..=10_049u64 {
+            step_imu(&mut st, state(TimeUs(k * 1000), [0.0, 0.0, 1.0], 0.0), 9.81, 0.001);
+        }
+        assert_eq!(st.mode(), FlightMode::Hold, "49 ms repeated is not yet stuck");
+        for k in 10_050..=10_060u64 {
+            step_imu(&mut st, state(TimeUs(k * 1000), [0.0, 0.0, 1.0], 0.0), 9.81, 0.001);
+        }
+        assert_eq!(st.mode(), FlightMode::Disarmed);
+        let e = st.take_failsafe_event().unwrap();
+        assert_eq!((e.kind, e.action), (FailsafeKind::ImuStuck, FailsafeAction::Disarm));
     }
 
     /// Armed, taken off and holding at 1 m at 10 s (the truth is put there).

@@ -78,6 +78,8 @@ pub struct FailsafeConfig {
     /// Slowest estimated speed at which an impact counts as a crash [m/s] (a touchdown's contact
     /// is slower).
     pub crash_min_speed_mps: f32,
+    /// How long the IMU may repeat one sample bit for bit before it counts as stuck [s].
+    pub imu_stuck_s: f32,
     /// Descent speed on attitude alone [m/s].
     pub descent_speed_mps: f32,
 }
@@ -100,6 +102,7 @@ impl Default for FailsafeConfig {
             flip_time_s: 0.3,
             crash_accel_mps2: 150.0,
             crash_min_speed_mps: 2.0,
+            imu_stuck_s: 0.05,
             descent_speed_mps: 0.7,
         }
     }

@@ -14,6 +14,7 @@
 //! | [`Geofence`](FailsafeKind::Geofence) | the estimate outside the `GF_*` box or above `GF_ALT_MAX` | `GF_ACTION`: none, hold, land (default) or kill |
 //! | [`EscFeedbackLost`](FailsafeKind::EscFeedbackLost) | no rotor-speed feedback for `FS_ESC_TIMEOUT`, once some was received | the PID inner loop takes over from INDI, and the vehicle lands |
 //! | [`BatteryLow`](FailsafeKind::BatteryLow) | the cell voltage under `BAT_LOW_CELL_V`, or the remaining charge under `BAT_LOW_PCT` | land |
+//! | [`ImuStuck`](FailsafeKind::ImuStuck) | the IMU repeats one sample bit for bit for `FS_IMU_STUCK` (a working one always has noise): nothing is left to fly on | disarm |
 //! | [`Flip`](FailsafeKind::Flip) | the body z axis more than `FS_FLIP_TILT` from the thrust direction the reference asks for, for `FS_FLIP_TIME` (a trajectory may loop; a flipped vehicle does not follow it) | disarm |
 //! | [`Crash`](FailsafeKind::Crash) | a specific force above `FS_CRASH_ACC` (more than the rotors can make) at more than `FS_CRASH_SPD` (a touchdown is slower) | disarm |
 //!
@@ -45,6 +46,8 @@ pub enum FailsafeKind {
     EscFeedbackLost,
     /// The battery is low.
     BatteryLow,
+    /// The IMU repeats the same sample: stuck (a real one always has noise).
+    ImuStuck,
     /// The vehicle tipped over: its thrust axis far from the reference's for a while.
     Flip,
     /// The vehicle hit something: a specific force no flight produces.
@@ -53,7 +56,7 @@ pub enum FailsafeKind {
 
 impl FailsafeKind {
     /// Every kind, in the order of [`FailsafeKind::bit`].
-    pub const ALL: [FailsafeKind; 9] = [
+    pub const ALL: [FailsafeKind; 10] = [
         FailsafeKind::LinkLost,
         FailsafeKind::PositionLost,
         FailsafeKind::EstimatorDiverged,
@@ -61,6 +64,7 @@ impl FailsafeKind {
         FailsafeKind::Geofence,
         FailsafeKind::EscFeedbackLost,
         FailsafeKind::BatteryLow,
+        FailsafeKind::ImuStuck,
         FailsafeKind::Flip,
         FailsafeKind::Crash,
     ];
@@ -80,6 +84,7 @@ impl FailsafeKind {
             FailsafeKind::Geofence => "geofence breached",
             FailsafeKind::EscFeedbackLost => "rotor feedback lost",
             FailsafeKind::BatteryLow => "battery low",
+            FailsafeKind::ImuStuck => "IMU stuck",
             FailsafeKind::Flip => "flip detected",
             FailsafeKind::Crash => "crash detected",
         }
@@ -133,7 +138,10 @@ impl FailsafeEvent {
     /// The unit of [`FailsafeEvent::value`] for this kind.
     pub const fn unit(&self) -> &'static str {
         match self.kind {
-            FailsafeKind::LinkLost | FailsafeKind::PositionLost | FailsafeKind::EscFeedbackLost => "s",
+            FailsafeKind::LinkLost
+            | FailsafeKind::PositionLost
+            | FailsafeKind::EscFeedbackLost
+            | FailsafeKind::ImuStuck => "s",
             FailsafeKind::EstimatorDiverged | FailsafeKind::Geofence => "m",
             FailsafeKind::OuterFailed => "steps",
             FailsafeKind::BatteryLow => "V/cell",
@@ -156,6 +164,7 @@ impl core::fmt::Display for FailsafeEvent {
             FailsafeKind::Geofence => write!(f, "failsafe: geofence breached by {v:.1} m"),
             FailsafeKind::EscFeedbackLost => write!(f, "failsafe: no rotor feedback for {v:.2} s"),
             FailsafeKind::BatteryLow => write!(f, "failsafe: battery low ({v:.2} V/cell)"),
+            FailsafeKind::ImuStuck => write!(f, "failsafe: IMU stuck for {v:.2} s"),
             FailsafeKind::Flip => write!(f, "failsafe: flipped ({v:.0}° off)"),
             FailsafeKind::Crash => write!(f, "failsafe: impact ({v:.0} m/s²)"),
         }?;

@@ -46,6 +46,8 @@ pub struct Observations {
     pub specific_force_mps2: f32,
     /// Estimated speed [m/s].
     pub speed_mps: f32,
+    /// How long the IMU has repeated the same sample [s].
+    pub imu_repeated_s: f32,
 }
 
 /// The latched conditions and the timers of the ones that must last (module docs).
@@ -102,7 +104,7 @@ impl FailsafeMonitor {
         let battery_low = lasting(&mut self.battery_low_since, battery_low, c.battery_low_time_s);
         let diverged = o.position_std_m > c.diverged_std_m || o.fixes_refused_s > c.reject_timeout_s;
         let fence = c.fence.excess_m(o.position_m);
-        let checks: [(FailsafeKind, Option<f32>, FailsafeAction); 9] = [
+        let checks: [(FailsafeKind, Option<f32>, FailsafeAction); 10] = [
             (FailsafeKind::LinkLost, past(o.gcs_silence_s, c.link_timeout_s), c.link_action),
             (
                 FailsafeKind::PositionLost,
@@ -131,6 +133,11 @@ impl FailsafeMonitor {
             ),
             (FailsafeKind::EscFeedbackLost, past(o.esc_silence_s, c.esc_timeout_s), FailsafeAction::Land),
             (FailsafeKind::BatteryLow, battery_low.then_some(battery_value), FailsafeAction::Land),
+            (
+                FailsafeKind::ImuStuck,
+                (o.imu_repeated_s > c.imu_stuck_s).then_some(o.imu_repeated_s),
+                FailsafeAction::Disarm,
+            ),
             (
                 FailsafeKind::Flip,
                 flipped.then_some(o.thrust_axis_error_rad.to_degrees()),
