@@ -57,6 +57,7 @@ mod param_table;
 pub mod persist;
 mod refusal;
 mod snapshot;
+mod staged;
 pub mod table;
 
 pub use choices::{FenceAction, GateChoice, GeoGainSet, LinkLossAction};
@@ -65,6 +66,7 @@ pub use meta::{Group, ParamMeta, ParamType};
 pub use param_table::ParamTable;
 pub use refusal::{SetOutcome, SetRefused};
 pub use snapshot::ParamSnapshot;
+pub use staged::{Committed, StagedValues};
 pub use table::{COUNT, ParamId};
 
 /// A parameter name as MAVLink carries it: at most 16 bytes.

@@ -131,11 +131,42 @@
         <description>Rotor-speed feedback (eRPM) is arriving.</description>
       </entry>
     </enum>
+    <enum name="PARAM_TRANSACTION_ACTION">
+      <description>What MAV_CMD_PARAM_TRANSACTION does (the number of MAVLink's development.xml).</description>
+      <entry value="0" name="PARAM_TRANSACTION_ACTION_START">
+        <description>Open a transaction: later PARAM_SETs of this sender are staged, not applied.</description>
+      </entry>
+      <entry value="1" name="PARAM_TRANSACTION_ACTION_COMMIT">
+        <description>Check the staged table as a whole and apply it in one step, or refuse all of it.</description>
+      </entry>
+      <entry value="2" name="PARAM_TRANSACTION_ACTION_CANCEL">
+        <description>Drop the staged values; the live table stays as it is.</description>
+      </entry>
+    </enum>
+    <enum name="PARAM_TRANSACTION_TRANSPORT">
+      <description>Which parameter messages a transaction carries (the numbers of MAVLink's development.xml).</description>
+      <entry value="0" name="PARAM_TRANSACTION_TRANSPORT_PARAM">
+        <description>PARAM_SET and PARAM_VALUE.</description>
+      </entry>
+      <entry value="1" name="PARAM_TRANSACTION_TRANSPORT_PARAM_EXT">
+        <description>PARAM_EXT_SET and PARAM_EXT_VALUE (not served by this vehicle).</description>
+      </entry>
+    </enum>
     <enum name="MAV_CMD">
       <entry value="51100" name="MAV_CMD_CYB_SELECT_CONTROLLER" hasLocation="false" isDestination="false">
         <description>Select the outer and/or inner controller among those compiled in (CYB_CONTROLLER_VARIANTS). Allowed in flight; the switch is bumpless. Denied with a STATUSTEXT when a variant is not compiled in.</description>
         <param index="1" label="Outer" enum="CYB_OUTER_CONTROLLER">Outer controller, or -1 to keep the current one.</param>
         <param index="2" label="Inner" enum="CYB_INNER_CONTROLLER">Inner controller, or -1 to keep the current one.</param>
+        <param index="3">Empty</param>
+        <param index="4">Empty</param>
+        <param index="5">Empty</param>
+        <param index="6">Empty</param>
+        <param index="7">Empty</param>
+      </entry>
+      <entry value="900" name="MAV_CMD_PARAM_TRANSACTION" hasLocation="false" isDestination="false">
+        <description>Change several parameters as one: START, then PARAM_SETs (each echoed with the staged value), then COMMIT applies all of them or none. The number and parameters are those of MAVLink's development.xml.</description>
+        <param index="1" label="Action" enum="PARAM_TRANSACTION_ACTION">Start, commit or cancel.</param>
+        <param index="2" label="Transport" enum="PARAM_TRANSACTION_TRANSPORT">Message set of the transaction; only PARAM is served.</param>
         <param index="3">Empty</param>
         <param index="4">Empty</param>
         <param index="5">Empty</param>

@@ -7,8 +7,13 @@
 //! ([`Endpoint::command`]), telemetry streams ([`crate::services::streams`]) and the trajectory
 //! upload ([`crate::services::upload`]).
 
+mod transaction;
+#[cfg(test)]
+mod transaction_tests;
+
 use crate::modes;
 use crate::services::command_cache::CommandCache;
+use crate::services::param_transaction::ParamTransaction;
 use crate::services::params::{ParamList, value_of};
 use crate::services::status_text::{StatusTexts, text};
 use crate::services::streams::{IntervalRefused, Streams};
@@ -100,6 +105,7 @@ pub struct Endpoint {
     upload: UploadReceiver,
     texts: StatusTexts,
     commands: CommandCache,
+    transaction: ParamTransaction,
     loaded: LoadedInfo,
     last_mode: FlightMode,
     last_fallbacks: u32,
@@ -123,6 +129,7 @@ impl Endpoint {
             upload: UploadReceiver::new(config.upload),
             texts: StatusTexts::default(),
             commands: CommandCache::default(),
+            transaction: ParamTransaction::default(),
             loaded: LoadedInfo::default(),
             last_mode: FlightMode::Disarmed,
             last_fallbacks: 0,
@@ -167,6 +174,7 @@ impl Endpoint {
         }
         self.counters.handled = self.counters.handled.saturating_add(1);
         let peer = Peer { system: header.system_id as u8, component: header.component_id };
+        self.transaction.heard(now, peer);
         match msg {
             // A ground station's heartbeat keeps the link failsafe quiet (other vehicles' and
             // components' heartbeats do not).
@@ -191,6 +199,9 @@ impl Endpoint {
                         ),
                     ),
                 }
+            }
+            MavMessage::PARAM_SET(m) if self.transaction.owned_by(peer) => {
+                self.param_stage(peer, param_name(&m.param_id), m.param_value, v, out)
             }
             MavMessage::PARAM_SET(m) => self.param_set(param_name(&m.param_id), m.param_value, v, out),
             MavMessage::COMMAND_LONG(m) => {
@@ -380,7 +391,11 @@ impl Endpoint {
             self.counters.repeated_commands = self.counters.repeated_commands.saturating_add(1);
             MavResult::MAV_RESULT_ACCEPTED
         } else {
-            let r = self.run_command(now, cmd, p, v, out);
+            let r = if cmd == MavCmd::MAV_CMD_PARAM_TRANSACTION {
+                self.param_transaction(now, peer, p, v)
+            } else {
+                self.run_command(now, cmd, p, v, out)
+            };
             self.commands.remember(now, sender, cmd, p, r);
             r
         };
@@ -693,6 +708,7 @@ impl Endpoint {
     /// notices of automatic decisions (mode changes, controller fallbacks).
     pub fn poll(&mut self, now: TimeUs, v: &mut Vehicle, out: Out<'_>) {
         self.check_upload(now, v, out);
+        self.expire_transaction(now);
         if let Some(what) = v.take_refusal() {
             self.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("parameters not applied: {what} refused"));
         }
