@@ -221,46 +221,68 @@ LOAD = {"MIS_TAKEOFF_SPD": 0.8, "MIS_LAND_SPD": 0.6, "MIS_TRANSFER_SPD": 1.2, "M
         "TRJ_THRUST_FRAC": 0.85, "FS_EST_TIMEOUT": 0.2, "FS_LINK_TIMEOUT": 6.0, "TRJ_RATE_FRAC": 1.5}
 
 
-def test_a_params_load_cut_by_the_link_says_exactly_what_the_vehicle_holds(vehicle, tmp_path):
-    """A load is written one PARAM_SET at a time, so a cut leaves some values new: the error must
-    name them, and the vehicle must hold exactly the file's values of those and its old ones of
-    the rest (one, whose echo was lost, may be either)."""
+def full_table(link):
+    return {p["name"]: p["value"] for p in cyb(link, "params", "list", "--json", check=0).json()["params"]}
+
+
+def test_a_params_load_cut_by_the_link_leaves_the_vehicle_table_exactly_as_it_was(vehicle, tmp_path):
+    """A load is one parameter transaction: cut part way through the sets, the vehicle applies
+    none of them (they were staged), and its whole table, read over the clean link, is unchanged.
+    """
     clean = vehicle["clean"]
-    old = {p["name"]: p["value"] for p in cyb(clean, "params", "list", "--json", check=0).json()["params"]}
+    old = full_table(clean)
     assert all(abs(old[k] - v) > 1e-3 for k, v in LOAD.items()), "the file must change every value"
     f = tmp_path / "load.toml"
     f.write_text("".join(f"{k} = {v}\n" for k, v in LOAD.items()))
-    # 150 ms each way, nothing lost: every set takes 0.3 s, so the cut lands part way.
+    # 150 ms each way, nothing lost: the download, the cancel and the start take about 1.5 s,
+    # every set 0.3 s, so 2.7 s in about four of the eight values are staged (measured: a cut at
+    # 1.8 s stopped at the second).
     proxy, link = start_proxy(vehicle, "datagram", "--delay-ms", "150", seed=3)
     t0 = time.monotonic()
     load = subprocess.Popen([str(ROOT / "target" / "release" / "cyb"), "--link", link, "params", "load", str(f)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 30
-    while True:
-        assert time.monotonic() < deadline and load.poll() is None, "the load ended before the cut"
-        now = {p["name"]: p["value"] for p in cyb(clean, "params", "get", *LOAD, "--json", check=0).json()["params"]}
-        # Two values new on the vehicle: the first one's echo is in, the load is part way.
-        if sum(abs(now[k] - old[k]) > 1e-6 for k in LOAD) >= 2:
-            break
-    proxy.stop()
+    time.sleep(2.7)
+    assert load.poll() is None, "the load ended before the cut: the test tests nothing"
+    counters = proxy.stop()
     out, err = load.communicate(timeout=30)
     elapsed = time.monotonic() - t0
     assert load.returncode == 3, (out, err)
-    m = re.search(r"holds the file's values of (.*) \((\d+) of (\d+)\) and may hold the file's value of (\S+) "
-                  r"\(its echo was lost\) but its old values of the rest: (.*)\. Load the file again", err)
+    m = re.search(r"nothing changed on the vehicle: the load stopped at (\S+) .* before the commit", err)
     assert m, err
-    written = [] if m[1] == "none" else m[1].split(", ")
-    rest = [] if m[5] == "none" else m[5].split(", ")
-    unsure = m[4]
-    assert sorted(written + [unsure] + rest) == sorted(LOAD), err
-    assert written and rest, f"cut too early or too late to test a mix: {err}"
-    now = {p["name"]: p["value"] for p in cyb(clean, "params", "get", *LOAD, "--json", check=0).json()["params"]}
-    for k in written:
-        assert abs(now[k] - LOAD[k]) < 1e-6, (k, now[k])
-    for k in rest:
-        assert now[k] == old[k], (k, now[k], old[k])
-    record("datagram", "cut mid-load", f"params load ({len(LOAD)} values)", f"{len(written)} written", elapsed,
-           "timeout; the error names what the vehicle holds")
-    # Loading again on a working link finishes it.
-    cyb(clean, "params", "load", str(f), check=0)
+    assert list(LOAD).index(m[1]) >= 2, f"cut before two values were staged: {err}"
+    assert full_table(clean) == old, "a value changed: the load was half applied"
+    record("datagram", "cut mid-load", f"params load ({len(LOAD)} values)",
+           f"cut at {m[1]}, {counters['gcs->vehicle']['delivered']} frames in", elapsed,
+           "timeout; nothing applied (whole table equal)")
+    # Loading again on a working link applies all of it, at once.
+    r = cyb(clean, "params", "load", str(f), "--json", check=0).json()
+    assert r["transaction"] and sorted(r["written"]) == sorted(LOAD), r
     assert cyb(clean, "params", "diff", str(f), "--json", check=0).json()["differences"] == []
+    cyb(clean, "params", "load", str(write_table(tmp_path, old, LOAD)), check=0)
+
+
+def write_table(tmp_path, values, names):
+    """A file of `values` for `names`."""
+    f = tmp_path / "restore.toml"
+    f.write_text("".join(f"{k} = {values[k]!r}\n" for k in names))
+    return f
+
+
+def test_a_params_load_at_thirty_percent_loss_applies_every_value(vehicle, tmp_path):
+    clean = vehicle["clean"]
+    old = full_table(clean)
+    f = tmp_path / "load.toml"
+    f.write_text("".join(f"{k} = {v}\n" for k, v in LOAD.items()))
+    proxy, link = start_proxy(vehicle, "datagram", "--drop", LOSS, seed=11)
+    try:
+        r, s = timed(link, "params", "load", str(f), timeout=120)
+    finally:
+        proxy.stop()
+    got = r.json()
+    assert got["transaction"] and sorted(got["written"]) == sorted(LOAD), got
+    now = full_table(clean)
+    assert {k: now[k] for k in LOAD} == pytest.approx(LOAD, abs=1e-6)
+    assert {k: v for k, v in now.items() if k not in LOAD} == {k: v for k, v in old.items() if k not in LOAD}
+    record("datagram", "30 % loss", f"params load ({len(LOAD)} values)", "transaction", s,
+           "committed, every value equal")
+    cyb(clean, "params", "load", str(write_table(tmp_path, old, LOAD)), check=0)

@@ -4,7 +4,12 @@
 //! table and the same checks the firmware applies) before anything is sent, so a typo or an
 //! out-of-range value never reaches the vehicle. Files are TOML (`cyb_params::file`). A load is
 //! all or nothing unless `--partial`: every value and their combination are checked first, then
-//! each changed value is written and confirmed by the vehicle's echo.
+//! the changed values are written in one parameter transaction ([`transaction`]), which the
+//! vehicle applies whole or not at all. A vehicle without transactions gets one confirmed
+//! PARAM_SET per value, and a cut link then leaves it with part of the file ([`load_cut`] names
+//! which part).
+
+mod transaction;
 
 use super::error::{CliError, CliResult};
 use super::output::{Output, Tone};
@@ -265,7 +270,15 @@ async fn load(g: &Global, out: &Output, path: &Path, partial: bool, dry_run: boo
     let unchanged = f.len().saturating_sub(order.len());
     let mut written = Vec::new();
     let mut refused = Vec::new();
-    if !dry_run {
+    let mut in_transaction = false;
+    if !dry_run && !order.is_empty() {
+        in_transaction =
+            matches!(transaction::load(&client, out, path, &order).await?, transaction::TxLoad::Committed);
+        if in_transaction {
+            written = order.iter().map(|e| e.id.name()).collect();
+        }
+    }
+    if !dry_run && !in_transaction {
         let bar = out.bar(order.len() as u64, "writing");
         for (k, e) in order.iter().enumerate() {
             let meta = e.id.meta();
@@ -289,6 +302,7 @@ async fn load(g: &Global, out: &Output, path: &Path, partial: bool, dry_run: boo
             "ok": refused.is_empty(),
             "file": path.display().to_string(),
             "dry_run": dry_run,
+            "transaction": in_transaction,
             "written": written,
             "would_write": would,
             "unchanged": unchanged,
@@ -306,8 +320,9 @@ async fn load(g: &Global, out: &Output, path: &Path, partial: bool, dry_run: boo
         }
         out.note(format!("{} would change, {unchanged} unchanged (dry run: nothing written)", order.len()));
     } else {
+        let how = if in_transaction { "committed as one" } else { "written and confirmed one by one" };
         out.note(format!(
-            "{}: {} written and confirmed, {unchanged} unchanged, {} refused",
+            "{}: {} {how}, {unchanged} unchanged, {} refused",
             path.display(),
             written.len(),
             refused.len()
