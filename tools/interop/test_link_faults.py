@@ -15,6 +15,8 @@ One vehicle, heard on a clean UDP link (the reference) and through the proxy, ei
   an odd number of flipped bits; tools/tests/corrupted_frames.rs measures the rest.
 - A link cut mid-upload (the proxy killed): the upload ends with a timeout, and the vehicle keeps
   the trajectory it had, whole, and takes a new upload at once.
+- A `cyb params load` (one parameter transaction) cut mid-way: nothing is applied, the whole table
+  read over the clean link equals the one before; at 30 % loss a load applies every value.
 
 Each test prints its rows of the figures table in docs/link.md, and the module the whole table
 (pytest -s shows them).

@@ -1,7 +1,11 @@
 """Parameter transactions (MAV_CMD_PARAM_TRANSACTION) as an independent peer sees them: pymavlink
 against the real `cyb-sitl run`. The sets of a transaction are staged (echoed, not live) until
 COMMIT applies all of them; CANCEL and a refused COMMIT apply none; another peer is refused while
-one is open."""
+one is open; a commit is saved by the param file, a cancelled transaction is not."""
+
+import time
+
+from pymavlink import mavutil
 
 from conftest import GCS_COMPONENT, Sitl, connect, free_udp_port
 from mav import M, collect_texts, f32, param_set, wait
@@ -61,8 +65,6 @@ def test_cancel_and_a_conflicting_commit_apply_nothing(vehicle):
 def test_another_ground_station_is_refused_while_one_is_open():
     ports = free_udp_port(), free_udp_port()
     a = connect(f"udpin:127.0.0.1:{ports[0]}")
-    from pymavlink import mavutil
-
     b = mavutil.mavlink_connection(f"udpin:127.0.0.1:{ports[1]}", dialect="cybflight", source_system=254,
                                    source_component=GCS_COMPONENT)
     sitl = Sitl("--link", f"udpout:127.0.0.1:{ports[0]}", "--link", f"udpout:127.0.0.1:{ports[1]}")
@@ -80,3 +82,29 @@ def test_another_ground_station_is_refused_while_one_is_open():
         sitl.stop()
         a.close()
         b.close()
+
+
+def test_a_commit_is_saved_and_a_cancelled_transaction_is_not(tmp_path):
+    path = tmp_path / "params.bin"
+    for boot in (1, 2):
+        port = free_udp_port()
+        conn = connect(f"udpin:127.0.0.1:{port}")
+        sitl = Sitl("--link", f"udpout:127.0.0.1:{port}", "--param-file", str(path))
+        try:
+            sitl.wait_line("cyb-sitl: vehicle")
+            assert conn.wait_heartbeat(timeout=10) is not None
+            if boot == 1:
+                assert transaction(conn, START) == M.MAV_RESULT_ACCEPTED
+                param_set(conn, "MIS_TAKEOFF_ALT", 1.8)
+                param_set(conn, "MIS_TAKEOFF_SPD", 0.8)
+                assert transaction(conn, COMMIT) == M.MAV_RESULT_ACCEPTED
+                assert transaction(conn, START) == M.MAV_RESULT_ACCEPTED
+                param_set(conn, "MIS_LAND_SPD", 0.6)
+                assert transaction(conn, CANCEL) == M.MAV_RESULT_ACCEPTED
+                time.sleep(1.5)  # the autosave waits 0.5 s of sim time after the last change
+            else:
+                assert (read(conn, "MIS_TAKEOFF_ALT"), read(conn, "MIS_TAKEOFF_SPD")) == (f32(1.8), f32(0.8))
+                assert read(conn, "MIS_LAND_SPD") != f32(0.6), "a cancelled value was saved"
+        finally:
+            sitl.stop()
+            conn.close()
