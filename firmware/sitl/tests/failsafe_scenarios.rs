@@ -7,15 +7,8 @@ use serde_json::Value;
 
 mod common;
 
-use common::{root, sitl};
-
 fn fly(extra: &[&str]) -> Value {
-    let mission = root().join("missions/data/indoor_circle_slow.toml");
-    let mut args = vec!["fly", "--mission", mission.to_str().unwrap(), "--json"];
-    args.extend_from_slice(extra);
-    let out = sitl(&args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
+    common::fly_circle(extra)
 }
 
 fn failsafes(v: &Value) -> Vec<String> {

@@ -12,3 +12,14 @@ pub fn root() -> PathBuf {
 pub fn sitl(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cyb-sitl")).args(args).output().expect("cyb-sitl runs")
 }
+
+/// `cyb-sitl fly` of the slow indoor circle with `extra` flags, and its JSON report.
+#[allow(dead_code)] // Not every test file flies the circle.
+pub fn fly_circle(extra: &[&str]) -> serde_json::Value {
+    let mission = root().join("missions/data/indoor_circle_slow.toml");
+    let mut args = vec!["fly", "--mission", mission.to_str().unwrap(), "--json"];
+    args.extend_from_slice(extra);
+    let out = sitl(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
