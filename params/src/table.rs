@@ -368,7 +368,7 @@ define_params! {
             "Age of the last fused position fix at which the position source counts as lost: the vehicle lands on the dead-reckoned estimate.";
         FsEkfRejTime = "FS_EKF_REJ_TIME", Float, [0.05, 30.0], "s", reboot: false,
             default: d.stack.failsafe.reject_timeout_s,
-            "How long every position fix may be refused by the innovation gate before the estimator counts as diverged: the vehicle lands.";
+            "How long every position fix may be refused by the innovation gate (the estimate and its source disagree) before the vehicle lands.";
         FsEkfPosStd = "FS_EKF_POS_STD", Float, [0.1, 100.0], "m", reboot: false,
             default: d.stack.failsafe.diverged_std_m,
             "Position σ past which the estimate counts as diverged: the vehicle descends level on attitude and vertical speed alone.";

@@ -44,14 +44,20 @@ fn position_dropout_lands_on_the_dead_reckoned_estimate() {
 fn a_stuck_position_source_lands() {
     let v = fly(&["--fault", "stuck:position@6"]);
     lands(&v, "failsafe: no position fix");
-    assert!(failsafes(&v).iter().any(|t| t.starts_with("failsafe: estimator diverged")), "{v}");
+    assert!(
+        failsafes(&v).iter().any(|t| t.starts_with("failsafe: every position fix refused for 1.0 s")),
+        "{v}"
+    );
 }
 
 #[test]
 fn a_gnss_jump_is_refused_by_the_gate_and_the_vehicle_lands() {
     let v = fly(&["--fault", "gnss-jump:east:5@6"]);
     lands(&v, "failsafe: no position fix");
-    assert!(failsafes(&v).iter().any(|t| t.starts_with("failsafe: estimator diverged")), "{v}");
+    assert!(
+        failsafes(&v).iter().any(|t| t.starts_with("failsafe: every position fix refused for 1.0 s")),
+        "{v}"
+    );
 }
 
 #[test]

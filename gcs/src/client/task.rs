@@ -90,6 +90,7 @@ pub(crate) async fn run(
                 };
                 counter.bytes(n);
                 let mut changed = false;
+                let had_target = state.target.is_some();
                 let now = Instant::now();
                 let mut clock = SigningClock::starting_at(signing_now_10us());
                 rx.feed_frames(&buf[..n], |frame| {
@@ -111,6 +112,13 @@ pub(crate) async fn run(
                     }
                 });
                 state.parse_errors = rx.counters().parse_errors;
+                // The vehicle just found: our heartbeat goes at once, not at the next tick, which
+                // a link that learns its peer from the first datagram (udpin) could not send yet,
+                // and which a short command (`cyb status`) ends before: the vehicle's link
+                // failsafe hears every ground station that connects (docs/failsafes.md).
+                if !had_target && state.target.is_some() && config.send_heartbeat {
+                    heartbeat.reset_immediately();
+                }
                 if state.target.is_none() && last_ask.is_none_or(|t: Instant| now.duration_since(t) >= ASK_INTERVAL) {
                     // Someone speaks but no heartbeat yet: ask for one instead of waiting up to 1 s.
                     last_ask = Some(now);

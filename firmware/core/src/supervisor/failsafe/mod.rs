@@ -9,7 +9,8 @@
 //! |---|---|---|
 //! | [`LinkLost`](FailsafeKind::LinkLost) | no ground-station heartbeat for `FS_LINK_TIMEOUT`, once one was heard, while flying | `FS_LINK_ACTION`: none, hold or land (default) |
 //! | [`PositionLost`](FailsafeKind::PositionLost) | no position fix fused for `FS_POS_TIMEOUT` | land on the dead-reckoned estimate |
-//! | [`EstimatorDiverged`](FailsafeKind::EstimatorDiverged) | every fix refused by the innovation gate for `FS_EKF_REJ_TIME`, or the position σ above `FS_EKF_POS_STD` | land; above `FS_EKF_POS_STD` on attitude alone |
+//! | [`EstimatorDiverged`](FailsafeKind::EstimatorDiverged) | the position σ above `FS_EKF_POS_STD` | descend on attitude alone |
+//! | [`FixesRefused`](FailsafeKind::FixesRefused) | every fix refused by the innovation gate for `FS_EKF_REJ_TIME` (the estimate and its source disagree: a jump, a stuck source) | land |
 //! | [`OuterFailed`](FailsafeKind::OuterFailed) | `FS_OUTER_FAULTS` failed outer steps in a row | the geometric controller takes over, and the vehicle lands |
 //! | [`Geofence`](FailsafeKind::Geofence) | the estimate outside the `GF_*` box or above `GF_ALT_MAX` | `GF_ACTION`: none, hold, land (default) or kill |
 //! | [`EscFeedbackLost`](FailsafeKind::EscFeedbackLost) | no rotor-speed feedback for `FS_ESC_TIMEOUT`, once some was received | the PID inner loop takes over from INDI, and the vehicle lands |
@@ -36,8 +37,10 @@ pub enum FailsafeKind {
     LinkLost,
     /// No position fix reaches the estimator.
     PositionLost,
-    /// The estimator disagrees with its measurements, or its uncertainty grew past a bound.
+    /// The estimator's uncertainty grew past a bound.
     EstimatorDiverged,
+    /// The estimator disagrees with its position source: the gate refuses every fix.
+    FixesRefused,
     /// The selected outer loop keeps failing.
     OuterFailed,
     /// The vehicle left the geofence.
@@ -56,10 +59,11 @@ pub enum FailsafeKind {
 
 impl FailsafeKind {
     /// Every kind, in the order of [`FailsafeKind::bit`].
-    pub const ALL: [FailsafeKind; 10] = [
+    pub const ALL: [FailsafeKind; 11] = [
         FailsafeKind::LinkLost,
         FailsafeKind::PositionLost,
         FailsafeKind::EstimatorDiverged,
+        FailsafeKind::FixesRefused,
         FailsafeKind::OuterFailed,
         FailsafeKind::Geofence,
         FailsafeKind::EscFeedbackLost,
@@ -80,6 +84,7 @@ impl FailsafeKind {
             FailsafeKind::LinkLost => "ground link lost",
             FailsafeKind::PositionLost => "position source lost",
             FailsafeKind::EstimatorDiverged => "estimator diverged",
+            FailsafeKind::FixesRefused => "position fixes refused",
             FailsafeKind::OuterFailed => "outer controller failed",
             FailsafeKind::Geofence => "geofence breached",
             FailsafeKind::EscFeedbackLost => "rotor feedback lost",
@@ -141,7 +146,8 @@ impl FailsafeEvent {
             FailsafeKind::LinkLost
             | FailsafeKind::PositionLost
             | FailsafeKind::EscFeedbackLost
-            | FailsafeKind::ImuStuck => "s",
+            | FailsafeKind::ImuStuck
+            | FailsafeKind::FixesRefused => "s",
             FailsafeKind::EstimatorDiverged | FailsafeKind::Geofence => "m",
             FailsafeKind::OuterFailed => "steps",
             FailsafeKind::BatteryLow => "V/cell",
@@ -160,6 +166,7 @@ impl core::fmt::Display for FailsafeEvent {
             FailsafeKind::EstimatorDiverged => {
                 write!(f, "failsafe: estimator diverged (position σ {v:.2} m)")
             }
+            FailsafeKind::FixesRefused => write!(f, "failsafe: every position fix refused for {v:.1} s"),
             FailsafeKind::OuterFailed => write!(f, "failsafe: outer loop failed {v:.0} steps in a row"),
             FailsafeKind::Geofence => write!(f, "failsafe: geofence breached by {v:.1} m"),
             FailsafeKind::EscFeedbackLost => write!(f, "failsafe: no rotor feedback for {v:.2} s"),

@@ -102,9 +102,9 @@ impl FailsafeMonitor {
                     .is_some_and(|r| c.battery_low_fraction > 0.0 && r < c.battery_low_fraction)
         });
         let battery_low = lasting(&mut self.battery_low_since, battery_low, c.battery_low_time_s);
-        let diverged = o.position_std_m > c.diverged_std_m || o.fixes_refused_s > c.reject_timeout_s;
+
         let fence = c.fence.excess_m(o.position_m);
-        let checks: [(FailsafeKind, Option<f32>, FailsafeAction); 10] = [
+        let checks: [(FailsafeKind, Option<f32>, FailsafeAction); 11] = [
             (FailsafeKind::LinkLost, past(o.gcs_silence_s, c.link_timeout_s), c.link_action),
             (
                 FailsafeKind::PositionLost,
@@ -113,12 +113,13 @@ impl FailsafeMonitor {
             ),
             (
                 FailsafeKind::EstimatorDiverged,
-                diverged.then_some(o.position_std_m),
-                if o.position_std_m > c.diverged_std_m {
-                    FailsafeAction::Descend
-                } else {
-                    FailsafeAction::Land
-                },
+                (o.position_std_m > c.diverged_std_m).then_some(o.position_std_m),
+                FailsafeAction::Descend,
+            ),
+            (
+                FailsafeKind::FixesRefused,
+                (o.fixes_refused_s > c.reject_timeout_s).then_some(o.fixes_refused_s),
+                FailsafeAction::Land,
             ),
             (
                 FailsafeKind::OuterFailed,
@@ -281,7 +282,8 @@ mod tests {
         let mut m = FailsafeMonitor::default();
         let refused = Observations { fixes_refused_s: 1.5, position_std_m: 0.3, ..flying() };
         let got = run(&mut m, &c, &[(0.0, refused)]);
-        assert_eq!((got[0].kind, got[0].action), (FailsafeKind::EstimatorDiverged, FailsafeAction::Land));
+        assert_eq!((got[0].kind, got[0].action), (FailsafeKind::FixesRefused, FailsafeAction::Land));
+        assert_eq!(std::format!("{}", got[0]), "failsafe: every position fix refused for 1.5 s: landing");
         let mut m = FailsafeMonitor::default();
         let lost = Observations { position_std_m: 2.5, ..flying() };
         let got = run(&mut m, &c, &[(0.0, lost)]);
