@@ -51,6 +51,10 @@ fn gnss_position_and_velocity_and_latency_compensation_pays() {
     // uncompensated estimate: geometric + PID with its gentler gains does; over INDI's agile gains
     // the uncompensated flight diverges and does not finish (SITL, seed 1).
     o.selection.inner = cyb_core::variants::InnerKind::Pid;
+    // The uncompensated estimate is refused by its own gate for long stretches: the position
+    // failsafes would land that flight, and the comparison is of the estimator, so they are off.
+    o.stack.failsafe.position_timeout_s = f32::INFINITY;
+    o.stack.failsafe.reject_timeout_s = f32::INFINITY;
     let with = fly("indoor_figure8_mid", &o);
     o.eskf.latency_compensation = false;
     let without = fly("indoor_figure8_mid", &o);

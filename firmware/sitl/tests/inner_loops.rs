@@ -91,6 +91,9 @@ fn indi_as_shipped_halves_pid_s_error_under_every_model_error() {
 fn indi_flies_on_the_motor_model_when_the_feedback_is_stale() {
     let mut o = FlightOptions::default();
     o.sim.sensors.erpm.timing = cyb_sim::sensors::SensorTiming::new(1.0, 0.5);
+    // The ESC-telemetry failsafe would hand the flight to PID and land (tests/failsafe_scenarios.rs);
+    // this test is of INDI's motor model, so the failsafe is off.
+    o.stack.failsafe.esc_timeout_s = f32::INFINITY;
     let r = fly_file(&mission("indoor_circle_slow"), &o).unwrap().report;
     assert!(r.completed, "{r:?}");
     assert!(r.rms_error_m < 0.05, "RMS {} m", r.rms_error_m);
