@@ -179,19 +179,7 @@ const COMMANDS: [MavCmd; 16] = [
 ];
 
 fn command_long(which: u8, p: [f32; 7], confirmation: u8) -> MavMessage {
-    MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
-        param1: p[0],
-        param2: p[1],
-        param3: p[2],
-        param4: p[3],
-        param5: p[4],
-        param6: p[5],
-        param7: p[6],
-        command: COMMANDS[usize::from(which) % COMMANDS.len()],
-        target_system: 1,
-        target_component: 1,
-        confirmation,
-    })
+    crate::rig::command_long(COMMANDS[usize::from(which) % COMMANDS.len()], p, confirmation)
 }
 
 fn param_set(id: ParamId, value: f32) -> MavMessage {

@@ -7,7 +7,25 @@ use cyb_core::variants::EstimatorKind;
 use cyb_core::vehicle::VehicleParams;
 use cyb_endpoint::{Endpoint, EndpointConfig, Vehicle};
 use cyb_params::{ParamId, ParamTable};
+use cyb_protocol::dialect::{COMMAND_LONG_DATA, MavCmd};
 use cyb_protocol::{MavHeader, MavMessage};
+
+/// A COMMAND_LONG to the rig's vehicle (system 1, component 1).
+pub fn command_long(command: MavCmd, p: [f32; 7], confirmation: u8) -> MavMessage {
+    MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
+        param1: p[0],
+        param2: p[1],
+        param3: p[2],
+        param4: p[3],
+        param5: p[4],
+        param6: p[5],
+        param7: p[6],
+        command,
+        target_system: 1,
+        target_component: 1,
+        confirmation,
+    })
+}
 
 /// The ground station's address in every target.
 pub const GCS: MavHeader = MavHeader { system_id: 255, component_id: 190, sequence: 0 };

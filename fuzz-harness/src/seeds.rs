@@ -2,26 +2,14 @@
 //! streams and structured inputs, built with our own encoder (`docs/fuzzing.md` says how to write
 //! them out).
 
-use crate::rig::GCS;
+use crate::rig::{GCS, command_long};
 use cyb_params::ParamId;
 use cyb_protocol::MavMessage;
 use cyb_protocol::dialect::*;
 use cyb_protocol::framing::Encoder;
 
 fn command(command: MavCmd, p: [f32; 7]) -> MavMessage {
-    MavMessage::COMMAND_LONG(COMMAND_LONG_DATA {
-        param1: p[0],
-        param2: p[1],
-        param3: p[2],
-        param4: p[3],
-        param5: p[4],
-        param6: p[5],
-        param7: p[6],
-        command,
-        target_system: 1,
-        target_component: 1,
-        confirmation: 0,
-    })
+    command_long(command, p, 0)
 }
 
 /// A ground station's session: heartbeat, parameter list and read and set, arm, takeoff, an

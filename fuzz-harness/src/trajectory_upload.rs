@@ -95,6 +95,17 @@ struct Gcs {
 }
 
 impl Gcs {
+    fn new() -> Self {
+        Self {
+            rig: Rig::new(),
+            plans: HashMap::new(),
+            by_crc: HashMap::new(),
+            requested: None,
+            ticks: 0,
+            accepted: 0,
+        }
+    }
+
     fn send(&mut self, header: &MavHeader, msg: &MavMessage) {
         self.rig.handle(header, msg);
     }
@@ -163,20 +174,7 @@ impl Gcs {
             }
             Op::Command(which) => {
                 let (command, p) = COMMANDS[usize::from(which) % COMMANDS.len()];
-                let m = COMMAND_LONG_DATA {
-                    param1: p[0],
-                    param2: p[1],
-                    param3: p[2],
-                    param4: p[3],
-                    param5: p[4],
-                    param6: p[5],
-                    param7: p[6],
-                    command,
-                    target_system: 1,
-                    target_component: 1,
-                    confirmation: 0,
-                };
-                self.send(&GCS, &MavMessage::COMMAND_LONG(m));
+                self.send(&GCS, &crate::rig::command_long(command, p, 0));
             }
             Op::Run(ms) => self.tick(u32::from(ms)),
             Op::Jump(ms) => {
@@ -252,14 +250,7 @@ pub fn run(data: &[u8]) {
 /// interesting half was exercised).
 pub fn run_counting(data: &[u8]) -> usize {
     let mut u = Unstructured::new(data);
-    let mut gcs = Gcs {
-        rig: Rig::new(),
-        plans: HashMap::new(),
-        by_crc: HashMap::new(),
-        requested: None,
-        ticks: 0,
-        accepted: 0,
-    };
+    let mut gcs = Gcs::new();
     while !u.is_empty() {
         let Ok(op) = Op::arbitrary(&mut u) else { break };
         let before = gcs.rig.vehicle.stack().trajectory().cloned();
@@ -280,14 +271,7 @@ mod tests {
     /// A clean upload of three segments is loaded, exactly.
     #[test]
     fn a_clean_upload_loads_exactly_what_was_planned() {
-        let mut gcs = Gcs {
-            rig: Rig::new(),
-            plans: HashMap::new(),
-            by_crc: HashMap::new(),
-            requested: None,
-            ticks: 0,
-            accepted: 0,
-        };
+        let mut gcs = Gcs::new();
         for op in [
             Op::Begin { id: 1, count: 3, shape: 2, true_crc: true, flags: 0, other: false },
             Op::Rest { id: 1, from: 0 },
@@ -306,14 +290,7 @@ mod tests {
     /// A wrong CRC is never loaded.
     #[test]
     fn a_wrong_crc_loads_nothing() {
-        let mut gcs = Gcs {
-            rig: Rig::new(),
-            plans: HashMap::new(),
-            by_crc: HashMap::new(),
-            requested: None,
-            ticks: 0,
-            accepted: 0,
-        };
+        let mut gcs = Gcs::new();
         for op in [
             Op::Begin { id: 1, count: 3, shape: 2, true_crc: false, flags: 0, other: false },
             Op::Rest { id: 1, from: 0 },
