@@ -50,11 +50,6 @@ impl FlightStack {
         self.failsafe.events.pop()
     }
 
-    /// The failsafe conditions that hold, as [`FailsafeKind::bit`]s.
-    pub fn active_failsafes(&self) -> u16 {
-        self.failsafe.monitor.active()
-    }
-
     /// The most severe failsafe action taken since arming.
     pub fn failsafe_action(&self) -> FailsafeAction {
         self.failsafe.action

@@ -135,26 +135,8 @@ pub struct FailsafeEvent {
     pub kind: FailsafeKind,
     /// What the vehicle does.
     pub action: FailsafeAction,
-    /// The value that crossed its bound, in the unit of [`FailsafeEvent::unit`].
+    /// The value that crossed its bound (its unit is in the event's `Display`).
     pub value: f32,
-}
-
-impl FailsafeEvent {
-    /// The unit of [`FailsafeEvent::value`] for this kind.
-    pub const fn unit(&self) -> &'static str {
-        match self.kind {
-            FailsafeKind::LinkLost
-            | FailsafeKind::PositionLost
-            | FailsafeKind::EscFeedbackLost
-            | FailsafeKind::ImuStuck
-            | FailsafeKind::FixesRefused => "s",
-            FailsafeKind::EstimatorDiverged | FailsafeKind::Geofence => "m",
-            FailsafeKind::OuterFailed => "steps",
-            FailsafeKind::BatteryLow => "V/cell",
-            FailsafeKind::Flip => "deg",
-            FailsafeKind::Crash => "m/s²",
-        }
-    }
 }
 
 impl core::fmt::Display for FailsafeEvent {
