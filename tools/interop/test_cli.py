@@ -131,8 +131,9 @@ def test_arm_disarm_and_kill(vehicle_link):
 def test_refusals_exit_1_with_the_vehicles_reason(udp_link):
     r = cyb(udp_link, "takeoff", check=1)
     assert "takeoff refused" in r.err and ("DENIED" in r.err or "TEMPORARILY_REJECTED" in r.err), r
-    r = cyb(udp_link, "ctrl", "set", "--outer", "nn", "--json", check=2)
-    assert "not compiled" in r.err and r.json()["error"]["kind"] == "input", r
+    r = cyb(udp_link, "ctrl", "set", "--outer", "lqr", "--json", check=2)
+    assert "unknown outer controller 'lqr'" in r.err and "nn" in r.err, r
+    assert r.json()["error"]["kind"] == "input", r
 
 
 def test_bad_input_gets_a_clear_message_and_exit_2(udp_link, tmp_path):

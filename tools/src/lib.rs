@@ -3,6 +3,7 @@
 
 pub mod lossy;
 pub mod mpc_instances;
+pub mod nn;
 pub mod paper;
 
 use std::path::{Path, PathBuf};

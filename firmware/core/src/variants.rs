@@ -106,6 +106,9 @@ pub enum OuterVariant {
     /// The rigid-body NMPC: [`crate::control::outer::MpcController`] with the quadratic cost.
     #[cfg(feature = "outer-nmpc")]
     Nmpc(crate::control::outer::MpcController),
+    /// The learned policy: [`crate::control::outer::NnController`] on the baked weights.
+    #[cfg(feature = "outer-nn")]
+    Nn(crate::control::outer::NnController),
 }
 
 /// The inner controllers compiled in (INDI's sync filter and effectiveness make it the larger; the
@@ -167,7 +170,12 @@ impl OuterVariant {
             )
             .ok()
             .map(OuterVariant::Nmpc),
-            #[allow(unreachable_patterns)] // every kind but the learned policy on a full build
+            // The baked policy is checked at build time, so only a damaged tensor refuses here.
+            #[cfg(feature = "outer-nn")]
+            OuterKind::Nn => {
+                crate::control::outer::NnController::baked(*vehicle, gains).ok().map(OuterVariant::Nn)
+            }
+            #[allow(unreachable_patterns)] // a build without every variant
             _ => None,
         }
     }
@@ -180,10 +188,13 @@ impl OuterVariant {
     /// has them).
     pub fn set_geometric_gains(&mut self, gains: crate::control::outer::GeometricGains) {
         let _ = gains;
-        #[allow(irrefutable_let_patterns)]
-        #[cfg(feature = "outer-geometric")]
-        if let OuterVariant::Geometric(ref mut c) = *self {
-            c.set_gains(gains);
+        match *self {
+            #[cfg(feature = "outer-geometric")]
+            OuterVariant::Geometric(ref mut c) => c.set_gains(gains),
+            #[cfg(feature = "outer-nn")]
+            OuterVariant::Nn(ref mut c) => c.set_geometric_gains(gains),
+            #[allow(unreachable_patterns)]
+            _ => {}
         }
     }
     /// Applies an MPC tuning in place (only the MPCs have one); `Err` names the refused field and
@@ -208,6 +219,8 @@ impl OuterVariant {
             OuterVariant::Mpctc(_) => OuterKind::Mpctc,
             #[cfg(feature = "outer-nmpc")]
             OuterVariant::Nmpc(_) => OuterKind::Nmpc,
+            #[cfg(feature = "outer-nn")]
+            OuterVariant::Nn(_) => OuterKind::Nn,
         }
     }
     /// The controller behind the trait.
@@ -219,6 +232,8 @@ impl OuterVariant {
             OuterVariant::Mpctc(ref mut c) => c,
             #[cfg(feature = "outer-nmpc")]
             OuterVariant::Nmpc(ref mut c) => c,
+            #[cfg(feature = "outer-nn")]
+            OuterVariant::Nn(ref mut c) => c,
         }
     }
     /// The controller behind the trait, read-only.
@@ -230,6 +245,8 @@ impl OuterVariant {
             OuterVariant::Mpctc(ref c) => c,
             #[cfg(feature = "outer-nmpc")]
             OuterVariant::Nmpc(ref c) => c,
+            #[cfg(feature = "outer-nn")]
+            OuterVariant::Nn(ref c) => c,
         }
     }
 }
@@ -368,7 +385,11 @@ mod tests {
     fn names_resolve_and_missing_ones_say_so() {
         assert_eq!(OuterKind::from_name("geometric"), Ok(OuterKind::Geometric));
         assert_eq!(OuterKind::from_name("mpctc").is_ok(), cfg!(feature = "outer-mpctc"));
-        assert_eq!(OuterKind::from_name("nn"), Err(SelectError::NotCompiled));
+        let nn = OuterKind::from_name("nn");
+        assert_eq!(
+            nn,
+            if cfg!(feature = "outer-nn") { Ok(OuterKind::Nn) } else { Err(SelectError::NotCompiled) }
+        );
         assert_eq!(EstimatorKind::from_name("eskf").is_ok(), cfg!(feature = "estimator-eskf"));
         assert_eq!(OuterKind::from_name("lqr"), Err(SelectError::Unknown));
         assert_eq!(InnerKind::from_name("pid"), Ok(InnerKind::Pid));

@@ -33,6 +33,8 @@ mod mpc_instances;
 #[cfg(target_arch = "arm")]
 mod mpc_ops;
 #[cfg(target_arch = "arm")]
+mod nn_ops;
+#[cfg(target_arch = "arm")]
 mod stack;
 
 #[cfg(not(target_arch = "arm"))]
@@ -47,7 +49,7 @@ fn main() {
 #[cfg(target_arch = "arm")]
 mod firmware {
     use crate::counter::{self, InstructionCounter, Summary};
-    use crate::{estimator_ops, inner_ops, mpc_instances, mpc_ops, stack};
+    use crate::{estimator_ops, inner_ops, mpc_instances, mpc_ops, nn_ops, stack};
     use core::mem::size_of;
     use cortex_m_rt::entry;
     use cortex_m_semihosting::{debug, hprintln};
@@ -79,6 +81,15 @@ mod firmware {
             row("", r.name, &r.summary, r.faults);
         }
 
+        match nn_ops::count(&counter) {
+            Some(rows) => {
+                for r in &rows {
+                    row("", r.name, &r.summary, r.faults);
+                }
+            }
+            None => panic!("the baked nn policy does not load"),
+        }
+
         hprintln!("instances\t{}\t{}", mpc_ops::INSTANCE_COUNT, mpc_instances::FILE.source);
         let mpc = mpc_ops::count(&counter);
         for h in &mpc.horizons {
@@ -95,6 +106,7 @@ mod firmware {
         hprintln!("size\tESKF\tEskf\t{}", size_of::<Eskf>());
         hprintln!("size\tINDI\tIndiController\t{}", size_of::<IndiController>());
         hprintln!("size\tWLS\tWlsAllocation\t{}", size_of::<WlsAllocation>());
+        hprintln!("size\tNN\tNnController\t{}", size_of::<cyb_core::control::outer::NnController>());
 
         let stack = stack::usage();
         hprintln!("stack\t{}\t{}", stack.used, stack.available);

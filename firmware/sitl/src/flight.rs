@@ -1,5 +1,6 @@
 //! One headless SITL flight: takeoff → hover → mission → land, in lockstep.
 
+use crate::demonstrations::{Demonstration, DemonstrationRecorder};
 use crate::flight_log::{LogHeader, LoggedFlight, SitlLog, params_flown, sitl_metadata};
 use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample, time_lag};
 use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
@@ -9,7 +10,8 @@ use crate::report::{
 };
 use crate::sensor_feed::{SensorFeed, feed_truth};
 use crate::truth_noise::{TruthNoise, TruthPerturber};
-use cyb_core::control::outer::MpcProblem;
+use cyb_core::control::outer::nn::NnPolicy;
+use cyb_core::control::outer::{MpcProblem, MpcTuning};
 use cyb_core::estimation::{Eskf, EskfConfig};
 use cyb_core::graph::Trajectory;
 use cyb_core::scheduler::ActivePlan;
@@ -65,6 +67,15 @@ pub struct FlightOptions {
     pub record_mpc_every: u32,
     /// Write the flight's log here ([`crate::flight_log`]); the file is replaced.
     pub log: Option<PathBuf>,
+    /// Record a [`Demonstration`] at every outer step of the mission trajectory (for training the
+    /// learned policy); the stack must not emulate the solve delay.
+    pub record_demonstrations: bool,
+    /// With [`FlightOptions::record_demonstrations`]: an MPCTC with this tuning rides along and
+    /// labels each step (DAgger), instead of the flying controller labelling its own.
+    pub demonstration_expert: Option<MpcTuning>,
+    /// The policy the `nn` outer loop flies instead of the baked one (a policy file loaded at run
+    /// time).
+    pub nn_policy: Option<Box<NnPolicy>>,
     /// The parameter table the flight was set up from, for the log's `cyb.parameters` (the CLI's
     /// `--param` values, with the selection in `CTL_*`). `None`: the defaults with the selection.
     /// The stack flies [`FlightOptions::stack`] either way.
@@ -94,6 +105,9 @@ impl Default for FlightOptions {
             truth_noise: TruthNoise::default(),
             record_trace: false,
             record_mpc_every: 0,
+            record_demonstrations: false,
+            demonstration_expert: None,
+            nn_policy: None,
             log: None,
             params: None,
         }
@@ -145,6 +159,8 @@ pub struct FlightOutcome {
     pub trace: Vec<TraceSample>,
     /// MPC problems as posed in flight (empty unless [`FlightOptions::record_mpc_every`]).
     pub mpc_problems: Vec<MpcProblem>,
+    /// The controller's demonstrations (empty unless [`FlightOptions::record_demonstrations`]).
+    pub demonstrations: Vec<Demonstration>,
     /// The log, when [`FlightOptions::log`] asked for one: written whole, or the error that
     /// stopped it (the flight itself went on), which names the file.
     pub log: Option<Result<LoggedFlight, String>>,
@@ -173,9 +189,24 @@ pub enum FlightError {
     /// The flight stack cannot be built.
     #[error("flight stack: {0}")]
     Stack(cyb_core::scheduler::StackError),
+    /// The given policy cannot be flown.
+    #[error("--nn-policy: {0}")]
+    Policy(cyb_core::scheduler::PolicyRefused),
+    /// Self-labelled demonstrations need the command of each step as it is computed.
+    #[error(
+        "recording the flying controller's demonstrations needs the solve delay off \
+         (StackConfig::emulate_solve_delay = false)"
+    )]
+    DemonstrationsWithDelay,
     /// The log cannot be created.
     #[error("--log {0}")]
     Log(LogError),
+}
+
+/// Reads and checks a policy file; the error names the file and what failed.
+pub fn read_nn_policy(path: &Path) -> Result<NnPolicy, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("--nn-policy {}: {e}", path.display()))?;
+    NnPolicy::parse(&bytes).map_err(|e| format!("--nn-policy {}: {e}", path.display()))
 }
 
 /// How long a run goes on after the simulator's crash [s].
@@ -249,6 +280,22 @@ fn fly_from(
     if options.selection.estimator == EstimatorKind::Eskf {
         let _ = stack.set_estimator(EstimatorVariant::Eskf(Eskf::new(options.eskf)));
     }
+    if let Some(policy) = &options.nn_policy {
+        stack.set_nn_policy((**policy).clone()).map_err(FlightError::Policy)?;
+    }
+    if options.record_demonstrations
+        && options.demonstration_expert.is_none()
+        && options.stack.emulate_solve_delay
+    {
+        return Err(FlightError::DemonstrationsWithDelay);
+    }
+    let mut demonstrations = Vec::new();
+    let mut recorder = match options.demonstration_expert {
+        Some(tuning) => DemonstrationRecorder::with_expert(vehicle, tuning).map_err(|field| {
+            FlightError::Sim(format!("demonstration expert: MPC tuning field {field} refused"))
+        })?,
+        None => DemonstrationRecorder::default(),
+    };
     // The vehicle the firmware's endpoint reads its telemetry from; no parameter changes in
     // flight, so it ticks the stack exactly as built.
     let params = params_flown(options, &vehicle);
@@ -316,6 +363,11 @@ fn fly_from(
         let stack = v.stack();
         if let Some(e) = tracking_error_m(stack) {
             tracking_m.push(e);
+        }
+        if options.record_demonstrations
+            && let Some(d) = recorder.observe(stack)
+        {
+            demonstrations.push(d);
         }
         if options.record_mpc_every > 0
             && stack.mode() == FlightMode::Trajectory
@@ -497,7 +549,7 @@ fn fly_from(
         let arm_s = armed_at.map(|t| t.as_secs_f64());
         l.finish(sitl_metadata(&report, options, arm_s, plan)).map_err(|e| e.to_string())
     });
-    Ok(FlightOutcome { report, trace, mpc_problems, log })
+    Ok(FlightOutcome { report, trace, mpc_problems, demonstrations, log })
 }
 
 /// The controllers' tracking error now, as CYB_CONTROLLER_STATUS carries it (the estimate's

@@ -4,6 +4,7 @@
 //! ([`cyb_sim`]) in lockstep, as fast as the CPU allows. The SITL only supplies sensor samples and a
 //! clock and applies the rotor commands; it forks none of the flight logic.
 
+pub mod demonstrations;
 pub mod flight;
 pub mod flight_log;
 pub mod fly_flags;

@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use cyb_core::scheduler::Selection;
+use cyb_core::variants::OuterKind;
 use cyb_sitl::fly_flags::{PlantErrorFlags, parse_vec3};
 use cyb_sitl::param_flags::{Assignment, apply_params};
 use cyb_sitl::{FlightOptions, PositionSource, fly_file, selection};
@@ -105,6 +106,10 @@ struct FlyArgs {
     /// Inner controller (default: indi).
     #[arg(long)]
     inner: Option<String>,
+    /// With `--outer nn`: fly this policy file (as `cyb-nn-train` writes it) instead of the one
+    /// baked into the firmware. A file that fails its checks is refused, naming what failed.
+    #[arg(long, value_name = "FILE.cybnn")]
+    nn_policy: Option<PathBuf>,
     /// Estimator (default: eskf).
     #[arg(long)]
     estimator: Option<String>,
@@ -207,7 +212,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Variants => {
-            use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
+            use cyb_core::variants::{EstimatorKind, InnerKind};
             let list = |names: Vec<&str>| names.join(", ");
             println!("outer:     {}", list(OuterKind::compiled().map(OuterKind::name).collect()));
             println!("inner:     {}", list(InnerKind::compiled().map(InnerKind::name).collect()));
@@ -272,6 +277,12 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         inner: pick(args.inner.as_deref(), selection::inner, d.inner)?,
         estimator: pick(args.estimator.as_deref(), selection::estimator, d.estimator)?,
     };
+    if let Some(path) = &args.nn_policy {
+        if options.selection.outer != OuterKind::Nn {
+            return Err(format!("--nn-policy {}: needs --outer nn", path.display()));
+        }
+        options.nn_policy = Some(Box::new(cyb_sitl::flight::read_nn_policy(path)?));
+    }
     // The parameter table's values over the fly mode's own stack settings. With no assignment this
     // is `StackConfig::default()`, as before, except that each MPC command is held back by its solve
     // time (MPC_SOLVE_US, the Cortex-M7 figure by default) as on the board.

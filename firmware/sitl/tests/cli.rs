@@ -153,8 +153,17 @@ fn unknown_and_missing_controllers_say_what_exists() {
     let mission = root().join("missions/data/indoor_circle_slow.toml");
     let m = mission.to_str().unwrap();
     assert_clean_error(&sitl(&["fly", "--mission", m, "--outer", "lqr"]), &["--outer", "lqr", "geometric"]);
-    // The MPCs are compiled in now; `nn` is known but in no build yet.
-    assert_clean_error(&sitl(&["fly", "--mission", m, "--outer", "nn"]), &["nn", "not compiled"]);
+    // A policy file for `nn` that is not one, or given without `--outer nn`, names the file.
+    let not_a_policy = root().join("README.md");
+    let p = not_a_policy.to_str().unwrap();
+    assert_clean_error(
+        &sitl(&["fly", "--mission", m, "--outer", "nn", "--nn-policy", p]),
+        &["--nn-policy", "README.md", "CRC mismatch"],
+    );
+    assert_clean_error(
+        &sitl(&["fly", "--mission", m, "--nn-policy", p]),
+        &["--nn-policy", "needs --outer nn"],
+    );
     assert_clean_error(&sitl(&["fly", "--mission", m, "--inner", "foo"]), &["--inner", "pid"]);
     assert_clean_error(&sitl(&["fly", "--mission", m, "--estimator", "ekf"]), &["--estimator", "truth"]);
 }

@@ -3,5 +3,7 @@
 
 pub mod flatness;
 pub mod inner;
+#[cfg(feature = "outer-nn")]
+pub mod mlp;
 pub mod mpc;
 pub mod outer;

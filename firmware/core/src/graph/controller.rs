@@ -18,6 +18,9 @@ pub enum ControlFault {
     Diverged,
     /// The computation did not finish within its budget.
     Overrun,
+    /// The input is outside what the controller is valid for (a learned policy beyond the states
+    /// it was trained on).
+    OutOfEnvelope,
 }
 
 /// How an outer loop wants its reference sampled.

@@ -50,10 +50,11 @@ pub struct StackCounters {
     pub outer_ticks: u32,
     /// Inner-loop steps run.
     pub inner_ticks: u32,
-    /// Outer-loop faults, by kind: non-finite input, non-finite output, diverged, overrun.
-    pub outer_faults: [u32; 4],
+    /// Outer-loop faults, by kind: non-finite input, non-finite output, diverged, overrun, out of
+    /// envelope.
+    pub outer_faults: [u32; 5],
     /// Inner-loop faults, by kind (same order).
-    pub inner_faults: [u32; 4],
+    pub inner_faults: [u32; 5],
     /// Outer steps served by a fallback: the geometric controller, or, when that fails too, the
     /// levelling hover command.
     pub outer_fallbacks: u32,
@@ -77,5 +78,6 @@ pub(crate) fn fault_index(f: ControlFault) -> usize {
         ControlFault::NonFiniteOutput => 1,
         ControlFault::Diverged => 2,
         ControlFault::Overrun => 3,
+        ControlFault::OutOfEnvelope => 4,
     }
 }

@@ -165,6 +165,10 @@ enum AfterOnboard {
 }
 
 mod failsafes;
+#[cfg(feature = "outer-nn")]
+mod nn_policy;
+#[cfg(feature = "outer-nn")]
+pub use nn_policy::PolicyRefused;
 
 /// The flight graph, scheduled.
 pub struct FlightStack {

@@ -10,6 +10,8 @@ mod counters;
 mod flight_stack;
 
 pub use counters::{OutcomeCounts, StackCounters};
+#[cfg(feature = "outer-nn")]
+pub use flight_stack::PolicyRefused;
 pub use flight_stack::{
     ActivePlan, FAILSAFE_HISTORY, FlightStack, LoadRefused, Selection, StackConfig, StackError,
 };
