@@ -104,6 +104,10 @@ cargo run --quiet --release -p cyb-tools --bin cyb-bench-mpc -- --check --python
 step "MAVLink endpoint flash and RAM on thumbv7em (ELF sections of two linked images)"
 cargo run --quiet --release -p cyb-tools --bin cyb-footprint
 
+step "MATEK H743 flight firmware: lint for thumbv7em, link, flash and RAM against the budget (1 MiB, 512 KiB)"
+cargo clippy --quiet --release -p cyb-board-matek-h743 --target thumbv7em-none-eabihf -- -D warnings
+cargo run --quiet --release -p cyb-tools --bin cyb-footprint -- --board
+
 step "Cortex-M7 instruction counts (QEMU mps2-an500)"
 command -v qemu-system-arm >/dev/null 2>&1 || apt_install qemu-system-arm
 # Host clippy sees only the firmware's stub `main`; lint the firmware itself for its target.

@@ -12,8 +12,14 @@
 //! target's `size_of` of the endpoint's big types, read from the endpoint image's
 //! `CYB_FOOTPRINT_SIZES` records (layout in `cyb_footprint_fw::type_sizes`).
 //!
+//! `--board` instead measures the flight firmware of the MATEK H743 (`cyb-board-matek-h743`, every
+//! controller variant compiled in), built the same way, and checks it against the issue's budget:
+//! flash ≤ [`FLASH_BUDGET_BYTES`] (1 MiB) and RAM ≤ [`RAM_BUDGET_BYTES`] (512 KiB, the AXI SRAM the
+//! image runs in; what the statics leave is the stack's).
+//!
 //! Exit 1 when an image cannot be read as expected (an allocated section the table does not know,
-//! missing or malformed size records); exit 2 when the images could not be built.
+//! missing or malformed size records) or the board image is over budget; exit 2 when the images
+//! could not be built.
 
 use clap::Parser;
 use cyb_tools::workspace_root;
@@ -37,6 +43,15 @@ const STACK_BIN: &str = "cyb-footprint-stack";
 /// The stack plus the MAVLink endpoint.
 const ENDPOINT_BIN: &str = "cyb-footprint-endpoint";
 
+/// The flight firmware of the MATEK H743.
+const BOARD_PACKAGE: &str = "cyb-board-matek-h743";
+
+/// The board image's flash budget [bytes] (issue 11).
+const FLASH_BUDGET_BYTES: u64 = 1024 * 1024;
+
+/// The board image's RAM budget [bytes] (issue 11): the 512 KiB AXI SRAM its `memory.x` gives it.
+const RAM_BUDGET_BYTES: u64 = 512 * 1024;
+
 /// The endpoint image's symbol holding the type sizes.
 const SIZES_SYMBOL: &str = "CYB_FOOTPRINT_SIZES";
 
@@ -58,6 +73,12 @@ struct Args {
     /// Measure this endpoint ELF instead of building `cyb-footprint-endpoint` (needs --stack-elf).
     #[arg(long, requires = "stack_elf")]
     endpoint_elf: Option<PathBuf>,
+    /// Measure the MATEK H743 flight firmware instead, and check it against the budget.
+    #[arg(long, conflicts_with_all = ["stack_elf", "endpoint_elf"])]
+    board: bool,
+    /// With --board: measure this ELF instead of building `cyb-board-matek-h743`.
+    #[arg(long, requires = "board")]
+    board_elf: Option<PathBuf>,
 }
 
 /// What the table needs of one section header.
@@ -184,14 +205,32 @@ fn with_elf<T>(elf: &Path, f: impl FnOnce(&object::File<'_>) -> Result<T, String
     f(&file).map_err(|e| format!("{}: {e}", elf.display()))
 }
 
-/// Builds both images and returns their ELFs, baseline first.
-fn build_images() -> Result<(PathBuf, PathBuf), String> {
+/// Why an image is over the budget, or `Ok` when it fits.
+fn check_budget(f: &Footprint, flash_budget: u64, ram_budget: u64) -> Result<(), String> {
+    let mut over = Vec::new();
+    if f.flash > flash_budget {
+        over.push(format!("flash {} bytes > budget {flash_budget}", f.flash));
+    }
+    if f.ram > ram_budget {
+        over.push(format!("RAM {} bytes > budget {ram_budget}", f.ram));
+    }
+    if over.is_empty() { Ok(()) } else { Err(format!("{BOARD_PACKAGE} is over budget: {}", over.join(", "))) }
+}
+
+/// Builds the board image and returns its ELF.
+fn build_board() -> Result<PathBuf, String> {
+    let stdout = cargo_build(BOARD_PACKAGE)?;
+    executable(&stdout, BOARD_PACKAGE, BOARD_PACKAGE)
+}
+
+/// `cargo build` of `package`'s binaries for the firmware target (module docs); its JSON messages.
+fn cargo_build(package: &str) -> Result<String, String> {
     let root = workspace_root();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let output = Command::new(cargo)
         .current_dir(&root)
         .env("CARGO_ENCODED_RUSTFLAGS", RUSTFLAGS)
-        .args(["build", "--quiet", "--release", "-p", PACKAGE, "--bins", "--target", TARGET])
+        .args(["build", "--quiet", "--release", "-p", package, "--bins", "--target", TARGET])
         .arg("--target-dir")
         .arg(root.join("target/footprint"))
         .args(["--message-format=json-render-diagnostics"])
@@ -200,19 +239,26 @@ fn build_images() -> Result<(PathBuf, PathBuf), String> {
         .map_err(|e| format!("cannot run cargo: {e}"))?;
     if !output.status.success() {
         return Err(format!(
-            "building {PACKAGE} for {TARGET} failed (is the target installed? `rustup target add {TARGET}`)"
+            "building {package} for {TARGET} failed (is the target installed? `rustup target add {TARGET}`)"
         ));
     }
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    let executable = |name: &str| {
-        stdout
-            .lines()
-            .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-            .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == name)
-            .find_map(|m| m["executable"].as_str().map(PathBuf::from))
-            .ok_or_else(|| format!("cargo built {PACKAGE} but named no {name} executable"))
-    };
-    Ok((executable(STACK_BIN)?, executable(ENDPOINT_BIN)?))
+    Ok(String::from_utf8_lossy(&output.stdout).into_owned())
+}
+
+/// The executable `name` of `package` among cargo's JSON messages.
+fn executable(stdout: &str, package: &str, name: &str) -> Result<PathBuf, String> {
+    stdout
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == name)
+        .find_map(|m| m["executable"].as_str().map(PathBuf::from))
+        .ok_or_else(|| format!("cargo built {package} but named no {name} executable"))
+}
+
+/// Builds both images and returns their ELFs, baseline first.
+fn build_images() -> Result<(PathBuf, PathBuf), String> {
+    let stdout = cargo_build(PACKAGE)?;
+    Ok((executable(&stdout, PACKAGE, STACK_BIN)?, executable(&stdout, PACKAGE, ENDPOINT_BIN)?))
 }
 
 fn row<T: std::fmt::Display>(name: &str, cells: &[T]) -> String {
@@ -251,7 +297,46 @@ fn print_report(stack: &Footprint, endpoint: &Footprint, sizes: &[(String, u32)]
     }
 }
 
+fn print_board_report(board: &Footprint) {
+    let with_totals: Vec<u64> = board.columns.iter().copied().chain([board.flash, board.ram]).collect();
+    println!("Cortex-M7 ({TARGET}, {RUSTFLAGS}, release profile), bytes:");
+    println!();
+    println!("| image | {} | flash | RAM |", COLUMNS.join(" | "));
+    println!("|---|{}", "---:|".repeat(COLUMNS.len() + 2));
+    println!("{}", row(BOARD_PACKAGE, &with_totals));
+    let blanks = vec![""; COLUMNS.len()];
+    println!("| budget | {} | {FLASH_BUDGET_BYTES} | {RAM_BUDGET_BYTES} |", blanks.join(" | "));
+    println!();
+    println!("flash = .vector_table + .text + .rodata + .data (load image); RAM = .data + .bss + .uninit");
+    println!("(statics; the stack has the rest of the 512 KiB AXI SRAM).");
+    let pct = |used: u64, budget: u64| 100.0 * used as f64 / budget as f64;
+    println!(
+        "Flash {:.1} KiB of {} KiB ({:.0} %), RAM {:.1} KiB of {} KiB ({:.0} %); {:.1} KiB of RAM left for the stack.",
+        kib(board.flash as i64),
+        FLASH_BUDGET_BYTES / 1024,
+        pct(board.flash, FLASH_BUDGET_BYTES),
+        kib(board.ram as i64),
+        RAM_BUDGET_BYTES / 1024,
+        pct(board.ram, RAM_BUDGET_BYTES),
+        kib(RAM_BUDGET_BYTES.saturating_sub(board.ram) as i64)
+    );
+}
+
+fn run_board(args: &Args) -> Result<Result<(), String>, String> {
+    let elf = match &args.board_elf {
+        Some(e) => e.clone(),
+        None => build_board()?,
+    };
+    Ok(with_elf(&elf, |f| Footprint::of(&sections(f))).and_then(|board| {
+        print_board_report(&board);
+        check_budget(&board, FLASH_BUDGET_BYTES, RAM_BUDGET_BYTES)
+    }))
+}
+
 fn run(args: &Args) -> Result<Result<(), String>, String> {
+    if args.board {
+        return run_board(args);
+    }
     let (stack_elf, endpoint_elf) = match (&args.stack_elf, &args.endpoint_elf) {
         (Some(s), Some(e)) => (s.clone(), e.clone()),
         _ => build_images()?,
@@ -318,6 +403,18 @@ mod tests {
         let mut sections = image(5000, 8, 300);
         sections.push(section(".ramfunc", 64, true, true));
         assert!(Footprint::of(&sections).unwrap_err().contains(".ramfunc"));
+    }
+
+    #[test]
+    fn the_budget_check_fails_on_either_figure_over() {
+        let f = Footprint::of(&image(5000, 8, 300)).expect("known sections");
+        // flash 6132, RAM 308.
+        assert_eq!(check_budget(&f, 6132, 308), Ok(()));
+        let flash = check_budget(&f, 6131, 308).unwrap_err();
+        assert!(flash.contains("flash 6132 bytes > budget 6131") && !flash.contains("RAM"), "{flash}");
+        let ram = check_budget(&f, 6132, 307).unwrap_err();
+        assert!(ram.contains("RAM 308 bytes > budget 307") && !ram.contains("flash"), "{ram}");
+        assert!(check_budget(&f, 0, 0).unwrap_err().contains(", "));
     }
 
     #[test]
