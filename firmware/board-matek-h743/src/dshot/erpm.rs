@@ -18,7 +18,9 @@
 //! Extended DShot telemetry (EDT) frames reuse the same code space; the firmware never enables
 //! EDT, so every frame is read as a period.
 //!
-//! [`raw_from_edges`] builds `r` from the line's edge times as an input capture records them.
+//! [`raw_from_edges`] builds `r` from the line's edge times as an input capture records them;
+//! [`edges_from_samples`] finds those edges in samples of the GPIO port taken at a fixed rate (the
+//! other way to receive: a timer-paced DMA copy of the port's input register).
 
 use core::f32::consts::TAU;
 
@@ -114,6 +116,50 @@ pub fn raw_from_edges(edges_ticks: &[u32], bit_ticks: u32) -> Result<u32, Teleme
     Ok(raw)
 }
 
+/// Most edges a reply can have: one per line bit, and the return to idle.
+pub const MAX_EDGES: usize = LINE_BITS as usize + 1;
+
+/// The edges of one reply found in port samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edges {
+    /// Edge times [ticks], the first being the start bit's falling edge.
+    pub ticks: [u32; MAX_EDGES],
+    /// How many of `ticks` are edges.
+    pub count: usize,
+}
+
+impl Edges {
+    /// The edge times found.
+    pub fn as_slice(&self) -> &[u32] {
+        &self.ticks[..self.count]
+    }
+}
+
+/// The edges of the line `pin_mask` selects in `samples` of a GPIO input register, taken every
+/// `ticks_per_sample`: from the first high → low change (the start bit; the line rests high)
+/// on, every change of level, in ticks since the first sample. A line that never falls, or one
+/// with more than [`MAX_EDGES`] edges, is [`TelemetryError::BadTiming`].
+pub fn edges_from_samples(
+    samples: &[u32],
+    pin_mask: u32,
+    ticks_per_sample: u32,
+) -> Result<Edges, TelemetryError> {
+    let high = |s: &u32| s & pin_mask != 0;
+    let start =
+        samples.windows(2).position(|w| high(&w[0]) && !high(&w[1])).ok_or(TelemetryError::BadTiming)? + 1;
+    let mut edges = Edges { ticks: [0; MAX_EDGES], count: 0 };
+    let mut level = false;
+    for (i, sample) in samples.iter().enumerate().skip(start) {
+        if i == start || high(sample) != level {
+            level = high(sample);
+            let slot = edges.ticks.get_mut(edges.count).ok_or(TelemetryError::BadTiming)?;
+            *slot = i as u32 * ticks_per_sample;
+            edges.count += 1;
+        }
+    }
+    Ok(edges)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -178,6 +224,34 @@ mod tests {
         let start = u32::MAX - 1000;
         let real: [u32; 14] = edges.map(|e| start.wrapping_add(e * 32));
         assert_eq!(raw_from_edges(&real, 320), Ok(RAW_1000_US));
+    }
+
+    /// Port samples of the hand reply on pin 1, idle high, `per_bit` samples a line bit (exact
+    /// fractions allowed): a line bit of `r` reads low when it is 1.
+    fn port_samples(per_bit: f64) -> Vec<u32> {
+        let mut s = vec![0b10u32; 10];
+        let n = (21.0 * per_bit) as usize;
+        for k in 0..n {
+            let bit = 20 - (k as f64 / per_bit) as u32;
+            let low = (RAW_1000_US >> bit) & 1 == 1;
+            s.push(if low { 0b01 } else { 0b11 });
+        }
+        s.extend([0b10u32; 10]);
+        s
+    }
+
+    #[test]
+    fn sampled_port_words_decode_to_the_hand_reply() {
+        // 3 samples a bit: the ticks of one sample are a third of a bit's.
+        let edges = edges_from_samples(&port_samples(3.0), 0b10, 1000).expect("a reply");
+        assert_eq!(edges.as_slice()[0], 10_000);
+        let raw = raw_from_edges(edges.as_slice(), 3000).expect("timing");
+        assert_eq!(decode_period_us(raw), Ok(1000));
+        // A sample clock 0.3 % slow (2.99 samples a bit) still decodes.
+        let edges = edges_from_samples(&port_samples(2.99), 0b10, 1000).expect("a reply");
+        assert_eq!(raw_from_edges(edges.as_slice(), 2990).and_then(decode_period_us), Ok(1000));
+        // A line that never falls from high holds no reply.
+        assert_eq!(edges_from_samples(&[0b01; 40], 0b10, 1000), Err(TelemetryError::BadTiming));
     }
 
     #[test]
