@@ -153,7 +153,7 @@ pub fn edges_from_samples(
         if i == start || high(sample) != level {
             level = high(sample);
             let slot = edges.ticks.get_mut(edges.count).ok_or(TelemetryError::BadTiming)?;
-            *slot = i as u32 * ticks_per_sample;
+            *slot = (i as u32).saturating_mul(ticks_per_sample);
             edges.count += 1;
         }
     }
