@@ -1,27 +1,31 @@
 //! One headless SITL flight: takeoff → hover → mission → land, in lockstep.
 
+use crate::flight_core::{FlightCore, SitlCore};
 use crate::flight_log::{LogHeader, LoggedFlight, SitlLog, params_flown, sitl_metadata};
 use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample, time_lag};
 use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
+use crate::pil::PilCore;
 use crate::report::{
     BatteryReport, EstimationSummary, EstimatorReport, FlightEvent, FlightReport, IndiReport,
     PlantErrorsReport,
 };
-use crate::sensor_feed::{SensorFeed, feed_truth};
+use crate::sensor_feed::{SensorFeed, truth_sample};
 use crate::truth_noise::{TruthNoise, TruthPerturber};
 use cyb_core::control::outer::MpcProblem;
 use cyb_core::estimation::{Eskf, EskfConfig};
 use cyb_core::graph::Trajectory;
-use cyb_core::scheduler::ActivePlan;
 use cyb_core::scheduler::{FlightStack, Selection, StackConfig};
-use cyb_core::supervisor::FlightMode;
+use cyb_core::supervisor::{FailsafeEvent, FailsafeKind, FlightMode};
 use cyb_core::time::TimeUs;
-use cyb_core::types::Odometry;
-use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, InnerVariant, OuterKind, OuterVariant};
+use cyb_core::types::RotorCommands;
+use cyb_core::variants::{EstimatorKind, EstimatorVariant, InnerKind, OuterKind, OuterVariant};
+use cyb_core::vehicle::VehicleParams;
 use cyb_endpoint::Vehicle;
 use cyb_flightlog::LogError;
 use cyb_missions::{Environment, FlightPlan, FlightPlanOptions, Mission};
 use cyb_params::ParamTable;
+use cyb_pil_protocol::serve::action_of;
+use cyb_pil_protocol::{Estimate, Fix, MAX_SAMPLES, Sample, Step, heapless};
 use cyb_sim::{FaultSpec, PlantErrors, SensorsConfig, SimConfig, Simulator};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
@@ -69,6 +73,9 @@ pub struct FlightOptions {
     /// `--param` values, with the selection in `CTL_*`). `None`: the defaults with the selection.
     /// The stack flies [`FlightOptions::stack`] either way.
     pub params: Option<ParamTable>,
+    /// Fly the stack on the emulated Cortex-M7, this firmware ELF (`cyb-pil-fw`) in QEMU
+    /// ([`crate::pil`]), instead of in this process.
+    pub pil: Option<PathBuf>,
 }
 
 impl Default for FlightOptions {
@@ -96,6 +103,7 @@ impl Default for FlightOptions {
             record_mpc_every: 0,
             log: None,
             params: None,
+            pil: None,
         }
     }
 }
@@ -176,6 +184,9 @@ pub enum FlightError {
     /// The log cannot be created.
     #[error("--log {0}")]
     Log(LogError),
+    /// The PIL firmware cannot be started, refused the flight, or stopped answering.
+    #[error("{0}")]
+    Pil(String),
 }
 
 /// How long a run goes on after the simulator's crash [s].
@@ -242,16 +253,26 @@ fn fly_from(
     let mut last_mode = FlightMode::Disarmed;
     // The nominal vehicle: the plant errors stay unknown to the flight stack.
     let vehicle = sim.config().vehicle;
-    let mut stack =
-        FlightStack::new(vehicle, options.stack, options.selection).map_err(FlightError::Stack)?;
-    // A fresh stack is disarmed, so neither can be refused.
-    let _ = stack.load_trajectory(&plan.trajectory);
-    if options.selection.estimator == EstimatorKind::Eskf {
-        let _ = stack.set_estimator(EstimatorVariant::Eskf(Eskf::new(options.eskf)));
-    }
     // The vehicle the firmware's endpoint reads its telemetry from; no parameter changes in
     // flight, so it ticks the stack exactly as built.
     let params = params_flown(options, &vehicle);
+    let mut core: Box<dyn FlightCore> = match &options.pil {
+        None => {
+            let mut stack =
+                FlightStack::new(vehicle, options.stack, options.selection).map_err(FlightError::Stack)?;
+            // A fresh stack is disarmed, so neither can be refused.
+            let _ = stack.load_trajectory(&plan.trajectory);
+            if options.selection.estimator == EstimatorKind::Eskf {
+                let _ = stack.set_estimator(EstimatorVariant::Eskf(Eskf::new(options.eskf)));
+            }
+            Box::new(SitlCore::new(Vehicle::from_stack(stack, params.clone(), options.stack)))
+        }
+        Some(elf) => {
+            check_pil(options, &vehicle, &params)?;
+            let emulate = options.stack.emulate_solve_delay;
+            Box::new(PilCore::start(elf, &params, emulate, &plan.trajectory).map_err(FlightError::Pil)?)
+        }
+    };
     let mut log = match &options.log {
         Some(path) => {
             let header = LogHeader {
@@ -265,7 +286,6 @@ fn fly_from(
         }
         None => None,
     };
-    let mut v = Vehicle::from_stack(stack, params, options.stack);
 
     let uses_truth = options.selection.estimator == EstimatorKind::Truth;
     let mut perturber = TruthPerturber::new(options.truth_noise, options.seed);
@@ -291,35 +311,49 @@ fn fly_from(
     let mut mpc_problems = Vec::new();
     let mut last_solves = 0u32;
     let mut tracking_m = Vec::new();
+    let mut mode = FlightMode::Disarmed;
+    let mut samples = Vec::new();
 
     let wall = Instant::now();
     loop {
         let now = sim.time();
-        feed.feed(&mut sim, v.stack_mut(), |stack, fix| inject(&mut faults, stack, fix));
+        samples.clear();
+        feed.samples(&mut sim, &mut samples);
+        samples.retain_mut(|s| inject(&mut faults, s, now));
         if uses_truth {
-            feed_truth(&sim, v.stack_mut(), &perturber.perturb(&sim.truth()));
+            samples.push(truth_sample(&sim, &perturber.perturb(&sim.truth())));
         }
         // The plan starts on the ground where the vehicle stands, so it flies straight from idle.
-        if armed_at.is_none() && now >= arm_at {
-            let stack = v.stack_mut();
-            let started = stack.arm(now).is_ok() && stack.start_trajectory(now).is_ok();
-            if started {
+        let arm = armed_at.is_none() && now >= arm_at;
+        // Estimation error every 10 physics steps while armed (the arm comes before the tick).
+        let sample_errors = (armed_at.is_some() || arm) && step.is_multiple_of(10);
+        let due = heapless::Vec::from_slice(&samples).map_err(|_| {
+            FlightError::Sim(format!(
+                "{} samples due at {:.3} s; a step carries at most {MAX_SAMPLES}",
+                samples.len(),
+                now.as_secs_f64()
+            ))
+        })?;
+        let request = Step { time_us: now.0, samples: due, arm_and_start: arm, covariance: sample_errors };
+        let reply = core.step(&request).map_err(FlightError::Pil)?;
+        if arm {
+            if reply.started == Some(true) {
                 armed_at = Some(now);
             } else {
                 arm_refusals += 1;
             }
         }
-        let (commands, _) = v.tick(now);
-        if let Some(l) = log.as_mut() {
-            l.step(now, &mut v, &sim);
+        mode = FlightMode::ALL.get(usize::from(reply.mode)).copied().unwrap_or(mode);
+        if let (Some(l), Some(v)) = (log.as_mut(), core.vehicle()) {
+            l.step(now, v, &sim);
         }
-        let stack = v.stack();
-        if let Some(e) = tracking_error_m(stack) {
-            tracking_m.push(e);
+        if let Some(e) = reply.tracking_error_m {
+            tracking_m.push(f64::from(e));
         }
         if options.record_mpc_every > 0
-            && stack.mode() == FlightMode::Trajectory
-            && let Some(p) = mpc_problem(stack)
+            && mode == FlightMode::Trajectory
+            && let Some(v) = core.vehicle()
+            && let Some(p) = mpc_problem(v.stack())
             && p.solves != last_solves
         {
             last_solves = p.solves;
@@ -328,16 +362,15 @@ fn fly_from(
             }
         }
         // Estimate and truth are both taken at `now`, before the physics step.
-        let est = stack.state();
+        let view = reply.estimate.as_ref().map(|e| estimator_view(e, reply.covariance.as_ref()));
         let true_position_m = sim.truth_f64().position_m;
-        let truth_now = truth_sample(&sim);
-        // Estimation error every 10 physics steps while armed.
+        let truth_now = truth_sample_of(&sim);
         if armed_at.is_some()
-            && step.is_multiple_of(10)
-            && let Some((estimate, covariance)) = estimator_view(stack)
+            && sample_errors
+            && let Some((estimate, covariance)) = &view
         {
             let truth = &truth_now;
-            est_errors.add(truth, &estimate, covariance.as_ref());
+            est_errors.add(truth, estimate, covariance.as_ref());
             let t_plan = armed_at.map_or(0.0, |t| now.secs_since(t) as f64);
             let segment = if t_plan < mission_window.0 {
                 &mut est_errors_before
@@ -346,17 +379,18 @@ fn fly_from(
             } else {
                 &mut est_errors_after
             };
-            segment.add(truth, &estimate, covariance.as_ref());
+            segment.add(truth, estimate, covariance.as_ref());
         }
         step += 1;
+        let commands =
+            RotorCommands { time: TimeUs(reply.time_us), throttle: reply.throttle, armed: reply.armed };
         sim.step(&commands);
         for n in sim.faults_mut().drain_notices() {
             events.push(FlightEvent { time_s: n.time.as_secs_f64(), text: n.to_string() });
         }
-        if stack.mode() != last_mode {
-            last_mode = stack.mode();
-            events
-                .push(FlightEvent { time_s: now.as_secs_f64(), text: format!("mode: {}", last_mode.name()) });
+        if mode != last_mode {
+            last_mode = mode;
+            events.push(FlightEvent { time_s: now.as_secs_f64(), text: format!("mode: {}", mode.name()) });
         }
         let p = sim.truth_f64().position_m;
         max_distance_from_home_m = max_distance_from_home_m.max((p - home_m).xy().norm());
@@ -365,17 +399,17 @@ fn fly_from(
         if let Some(t_arm) = armed_at {
             let t_plan = now.secs_since(t_arm) as f64;
             if t_plan >= mission_window.0 && t_plan <= mission_window.1 {
-                if let Some(s) = est {
-                    let p = s.position_m.raw();
-                    estimated.push(Vector3::new(p.x as f64, p.y as f64, p.z as f64));
+                if let (Some((s, _)), Some(e)) = (&view, &reply.estimate) {
+                    estimated.push(s.position_m);
                     estimated_at.push(t_plan);
-                    max_speed_mps = max_speed_mps.max(s.velocity_mps.norm() as f64);
+                    let v = e.velocity_mps;
+                    max_speed_mps = max_speed_mps.max(Vector3::new(v[0], v[1], v[2]).norm() as f64);
                 }
                 truth_positions.push(true_position_m);
             }
         }
         if options.record_trace {
-            let e = est.map_or(Vector3::repeat(f64::NAN), |s| s.position_m.raw().map(|c| c as f64));
+            let e = view.as_ref().map_or(Vector3::repeat(f64::NAN), |(s, _)| s.position_m);
             let mut throttle = [0.0; 4];
             throttle.copy_from_slice(&commands.throttle[..4]);
             trace.push(TraceSample {
@@ -384,11 +418,11 @@ fn fly_from(
                 estimated_position_m: e,
                 throttle,
                 truth: truth_now,
-                estimate: estimator_view(stack).map(|(s, _)| s),
+                estimate: view.map(|(s, _)| s),
             });
         }
 
-        let flight_over = armed_at.is_some() && stack.mode() == FlightMode::Disarmed;
+        let flight_over = armed_at.is_some() && mode == FlightMode::Disarmed;
         // After a crash the run goes on for a moment, as the vehicle would: the stack sees the
         // impact (or the vehicle on its side) and disarms.
         let crash_over = sim.crash().is_some_and(|c| now.secs_since(c.time) >= POST_CRASH_S);
@@ -398,7 +432,8 @@ fn fly_from(
     }
     let wall_s = wall.elapsed().as_secs_f64();
     let sim_s = sim.time().as_secs_f64();
-    let stack = v.stack();
+    let summary = core.summary().map_err(FlightError::Pil)?;
+    let final_mode = FlightMode::ALL.get(usize::from(summary.mode)).copied().unwrap_or(mode);
     let tracking = ErrorStats::of(&tracking_m);
 
     // The planned path of the mission segment, sampled every millisecond.
@@ -415,21 +450,18 @@ fn fly_from(
         mission: mission.name.clone(),
         outer: sel.outer.name().to_string(),
         inner: sel.inner.name().to_string(),
-        outer_gains: gain_set_name(&stack.geometric_gains()).to_string(),
-        indi: match stack.inner() {
-            InnerVariant::Indi(c) => {
-                let st = c.status();
-                Some(IndiReport {
-                    ticks: st.ticks,
-                    motor_model_ticks: st.model_ticks,
-                    ground_ticks: st.ground_ticks,
-                    overruns: st.overruns,
-                    clipped_increments: st.clipped_increments,
-                    clipped_thrust: st.clipped_thrust,
-                })
-            }
-            _ => None,
-        },
+        outer_gains: ["standard", "agile"]
+            .get(usize::from(summary.gain_set))
+            .unwrap_or(&"custom")
+            .to_string(),
+        indi: summary.indi.map(|st| IndiReport {
+            ticks: st.ticks,
+            motor_model_ticks: st.model_ticks,
+            ground_ticks: st.ground_ticks,
+            overruns: st.overruns,
+            clipped_increments: st.clipped_increments,
+            clipped_thrust: st.clipped_thrust,
+        }),
         plant_errors: PlantErrorsReport::new(&options.plant_errors, &vehicle),
         estimator: EstimatorReport {
             name: sel.estimator.name().to_string(),
@@ -440,12 +472,12 @@ fn fly_from(
             before_mission: EstimationSummary::of(&est_errors_before),
             after_mission: EstimationSummary::of(&est_errors_after),
             samples: est_errors.count(),
-            applied: stack.counters().odometry.applied,
-            rejected: stack.counters().odometry.rejected,
-            ignored: stack.counters().odometry.ignored,
-            not_initialised: stack.counters().odometry.not_initialised,
-            baro_applied_rejected: [stack.counters().baro.applied, stack.counters().baro.rejected],
-            mag_applied_rejected: [stack.counters().mag.applied, stack.counters().mag.rejected],
+            applied: summary.odometry[0],
+            rejected: summary.odometry[1],
+            ignored: summary.odometry[2],
+            not_initialised: summary.odometry[3],
+            baro_applied_rejected: summary.baro,
+            mag_applied_rejected: summary.mag,
             max_position_std_m: est_errors.max_position_std_m(),
             max_error_step_m: est_errors.max_error_step_m(),
             fixes_dropped_by_injection: faults.dropped,
@@ -453,7 +485,7 @@ fn fly_from(
         },
         seed: options.seed,
         // Auto-disarm happens only after the plan (mission and landing) has ended on the ground.
-        completed: crash.is_none() && stack.completed_flights() > 0,
+        completed: crash.is_none() && summary.completed_flights > 0,
         crashed: crash.is_some(),
         crash_reason: crash.map(|c| c.to_string()),
         duration_s: mission_window.1 - mission_window.0,
@@ -478,12 +510,12 @@ fn fly_from(
         wall_time_s: wall_s,
         arm_refusals,
         gnss_rejected: feed.gnss_rejected,
-        outer_fallbacks: stack.counters().outer_fallbacks,
-        inner_fallbacks: stack.counters().inner_fallbacks,
-        saturated_allocations: stack.counters().saturated_allocations,
-        failsafes: stack.failsafe_history().map(|e| (e.time.as_secs_f64(), e.to_string())).collect(),
-        final_mode: stack.mode().name().to_string(),
-        disarmed: !stack.mode().is_armed(),
+        outer_fallbacks: summary.outer_fallbacks,
+        inner_fallbacks: summary.inner_fallbacks,
+        saturated_allocations: summary.saturated_allocations,
+        failsafes: summary.failsafes.iter().map(failsafe_text).collect(),
+        final_mode: final_mode.name().to_string(),
+        disarmed: !final_mode.is_armed(),
         max_distance_from_home_m,
         max_height_m,
         final_position_m: sim.truth_f64().position_m.into(),
@@ -500,15 +532,6 @@ fn fly_from(
     Ok(FlightOutcome { report, trace, mpc_problems, log })
 }
 
-/// The controllers' tracking error now, as CYB_CONTROLLER_STATUS carries it (the estimate's
-/// distance to the reference, [m]), while the loaded trajectory flies (CYB_TRAJECTORY_PROGRESS
-/// says ACTIVE); `None` otherwise.
-fn tracking_error_m(stack: &FlightStack) -> Option<f64> {
-    let flying_it = stack.mode() == FlightMode::Trajectory && stack.plan_progress().0 == ActivePlan::Loaded;
-    let s = stack.state().filter(|_| flying_it)?;
-    Some(f64::from((s.position_m - stack.reference().flat.position_m).norm()))
-}
-
 /// The MPC outer loop's last problem, when an MPC flies.
 fn mpc_problem(stack: &FlightStack) -> Option<&MpcProblem> {
     match stack.outer() {
@@ -517,16 +540,21 @@ fn mpc_problem(stack: &FlightStack) -> Option<&MpcProblem> {
     }
 }
 
-/// Passes one position fix through the fault injector to the stack.
-fn inject(faults: &mut OdometryFaultInjector, stack: &mut FlightStack, fix: &Odometry) {
-    match faults.apply(fix) {
-        Injected::Unchanged(f) | Injected::Outlier(f) => stack.on_odometry(&f),
-        Injected::Dropped => {}
+/// Passes a position fix through the fault injector (other samples pass unchanged); `false` when
+/// the injector drops it.
+fn inject(faults: &mut OdometryFaultInjector, sample: &mut Sample, now: TimeUs) -> bool {
+    let Sample::Odometry(fix) = sample else { return true };
+    match faults.apply(&fix.to_core(now)) {
+        Injected::Unchanged(f) | Injected::Outlier(f) => {
+            *fix = Fix::of(&f, now);
+            true
+        }
+        Injected::Dropped => false,
     }
 }
 
 /// The simulator's truth in the estimator's error-state terms.
-fn truth_sample(sim: &Simulator) -> StateSample {
+fn truth_sample_of(sim: &Simulator) -> StateSample {
     let t = sim.truth_f64();
     let imu = sim.sensors().imu().model();
     StateSample {
@@ -538,39 +566,64 @@ fn truth_sample(sim: &Simulator) -> StateSample {
     }
 }
 
-/// The name of a geometric gain set.
-fn gain_set_name(gains: &cyb_core::control::outer::GeometricGains) -> &'static str {
-    use cyb_core::control::outer::GeometricGains;
-    if *gains == GeometricGains::default() {
-        "standard"
-    } else if *gains == GeometricGains::agile() {
-        "agile"
-    } else {
-        "custom"
+/// The estimate with its biases, and (for the ESKF, when sent) its error-state covariance.
+fn estimator_view(e: &Estimate, covariance: Option<&[[f32; 15]; 15]>) -> (StateSample, Option<Covariance15>) {
+    let v3 = |v: &[f32; 3]| Vector3::new(v[0], v[1], v[2]).map(f64::from);
+    let q = nalgebra::Quaternion::from(nalgebra::Vector4::from(e.attitude)).cast::<f64>();
+    let sample = StateSample {
+        position_m: v3(&e.position_m),
+        velocity_mps: v3(&e.velocity_mps),
+        attitude: UnitQuaternion::new_normalize(q),
+        accel_bias_mps2: v3(&e.accel_bias_mps2),
+        gyro_bias_radps: v3(&e.gyro_bias_radps),
+    };
+    let covariance = covariance.map(|p| Covariance15::from_fn(|r, c| f64::from(p[r][c])));
+    (sample, covariance)
+}
+
+/// A failsafe of the summary as the report lists it: its time [s] and its message.
+fn failsafe_text(f: &cyb_pil_protocol::Failsafe) -> (f64, String) {
+    let time = TimeUs(f.time_us);
+    let kind = FailsafeKind::ALL.get(usize::from(f.kind)).copied();
+    match (kind, action_of(f.action)) {
+        (Some(kind), Some(action)) => {
+            (time.as_secs_f64(), FailsafeEvent { time, kind, action, value: f.value }.to_string())
+        }
+        _ => (time.as_secs_f64(), format!("failsafe of unknown kind {} (action {})", f.kind, f.action)),
     }
 }
 
-/// The estimate, its biases and (for the ESKF) its error-state covariance.
-fn estimator_view(stack: &FlightStack) -> Option<(StateSample, Option<Covariance15>)> {
-    let s = stack.state()?;
-    let v3 = |v: &nalgebra::Vector3<f32>| v.map(f64::from);
-    let q = s.attitude.0.into_inner().cast::<f64>();
-    let mut sample = StateSample {
-        position_m: v3(s.position_m.raw()),
-        velocity_mps: v3(s.velocity_mps.raw()),
-        attitude: UnitQuaternion::new_normalize(q),
-        accel_bias_mps2: Vector3::zeros(),
-        gyro_bias_radps: Vector3::zeros(),
-    };
-    let covariance = match stack.estimator() {
-        EstimatorVariant::Eskf(e) => {
-            sample.accel_bias_mps2 = v3(e.accel_bias_mps2().raw());
-            sample.gyro_bias_radps = v3(e.gyro_bias_radps().raw());
-            Some(e.covariance().cast::<f64>())
-        }
-        _ => None,
-    };
-    Some((sample, covariance))
+/// Refuses a PIL flight the firmware could not fly as asked: the firmware builds the reference
+/// vehicle's stack from the parameter table alone, so the flight's vehicle, selection, stack and
+/// ESKF configurations must be the table's; and the MPC problems and the log read the in-process
+/// stack.
+fn check_pil(
+    options: &FlightOptions,
+    vehicle: &VehicleParams,
+    table: &ParamTable,
+) -> Result<(), FlightError> {
+    let refuse = |what: &str| Err(FlightError::Pil(format!("--pil: {what}")));
+    if *vehicle != VehicleParams::reference() {
+        return refuse("the firmware flies the reference vehicle; this simulator's nominal vehicle differs");
+    }
+    if options.record_mpc_every > 0 {
+        return refuse("recording MPC problems reads the in-process stack; fly without --pil");
+    }
+    if options.log.is_some() {
+        return refuse("--log records the in-process vehicle's telemetry; fly without --pil for a log");
+    }
+    let snap = table.snapshot();
+    let base =
+        StackConfig { emulate_solve_delay: options.stack.emulate_solve_delay, ..StackConfig::default() };
+    let same = snap.selection() == options.selection
+        && snap.stack_config_over(base).is_ok_and(|c| c == options.stack)
+        && snap.eskf_config() == options.eskf;
+    if !same {
+        return refuse(
+            "the firmware is configured from the parameter table, and this flight's stack or ESKF              configuration is not the table's (set it with --param)",
+        );
+    }
+    Ok(())
 }
 
 /// The mission segment of the plan as a polyline sampled every millisecond, and its largest

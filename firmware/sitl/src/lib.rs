@@ -5,12 +5,14 @@
 //! clock and applies the rotor commands; it forks none of the flight logic.
 
 pub mod flight;
+pub mod flight_core;
 pub mod flight_log;
 pub mod fly_flags;
 pub mod metrics;
 pub mod model_errors;
 pub mod odometry_faults;
 pub mod param_flags;
+pub mod pil;
 pub mod rate_step;
 pub mod report;
 pub mod run;

@@ -201,6 +201,14 @@ struct FlyArgs {
     /// The battery's state of charge at boot, 0 to 1 (default full).
     #[arg(long, value_name = "FRACTION", default_value_t = 1.0, value_parser = parse_soc)]
     battery_soc: f64,
+    /// Processor in the loop: fly the stack compiled for the Cortex-M7 (`cyb-pil-fw`) in
+    /// `qemu-system-arm -M mps2-an500`, in lockstep over its UART (docs/pil.md).
+    #[arg(long, help_heading = "Processor in the loop")]
+    pil: bool,
+    /// The firmware ELF --pil flies (default: the release build in the workspace's target folder,
+    /// target/thumbv7em-none-eabihf/release/cyb-pil-fw).
+    #[arg(long, value_name = "PATH", requires = "pil", help_heading = "Processor in the loop")]
+    pil_elf: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -371,6 +379,9 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
         check_log_path(path)?;
     }
     options.log = args.log.clone();
+    if args.pil {
+        options.pil = Some(args.pil_elf.clone().unwrap_or_else(cyb_sitl::pil::default_elf));
+    }
     let outcome = fly_file(&args.mission, &options).map_err(|e| e.to_string())?;
     let log = match outcome.log {
         None => None,

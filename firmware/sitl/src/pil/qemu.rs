@@ -1,0 +1,116 @@
+//! [`Qemu`]: `qemu-system-arm -M mps2-an500` running the PIL firmware, its UART0 on a Unix socket.
+//!
+//! The host listens on a socket in a fresh temporary folder; QEMU connects to it as its chardev
+//! (`-chardev socket,path=…`, client side) and puts UART0 on it (`-serial chardev:pil`). Dropping
+//! the [`Qemu`] kills the process and removes the folder.
+
+use std::io::Read;
+use std::os::unix::net::{UnixListener, UnixStream};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::time::{Duration, Instant};
+
+/// The emulator binary.
+pub const QEMU: &str = "qemu-system-arm";
+
+/// How long QEMU may take to start and connect.
+const CONNECT_TIMEOUT: Duration = Duration::from_secs(20);
+
+/// A running emulator and the socket its UART0 is on.
+pub struct Qemu {
+    child: Child,
+    folder: PathBuf,
+}
+
+/// Distinguishes the folders of several emulators of one process.
+static NEXT: AtomicU32 = AtomicU32::new(0);
+
+impl Qemu {
+    /// Starts QEMU on `elf` and waits for it to connect; returns the emulator and its UART0.
+    pub fn start(elf: &Path) -> Result<(Self, UnixStream), String> {
+        if !elf.is_file() {
+            return Err(format!(
+                "--pil-elf {}: no such file; build the firmware with `cargo build --release -p cyb-pil-fw \
+                 --target thumbv7em-none-eabihf` (rustup target add thumbv7em-none-eabihf first)",
+                elf.display()
+            ));
+        }
+        let folder = std::env::temp_dir().join(format!(
+            "cyb-pil-{}-{}",
+            std::process::id(),
+            NEXT.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+        let socket = folder.join("uart0.sock");
+        let listener = UnixListener::bind(&socket).map_err(|e| format!("{}: {e}", socket.display()))?;
+        let spawned = Command::new(QEMU)
+            .args(["-M", "mps2-an500", "-nographic", "-monitor", "none", "-kernel"])
+            .arg(elf)
+            .arg("-chardev")
+            .arg(format!("socket,id=pil,path={}", socket.display()))
+            .args(["-serial", "chardev:pil"])
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn();
+        let child = match spawned {
+            Ok(c) => c,
+            Err(e) => {
+                let _ = std::fs::remove_dir_all(&folder);
+                return Err(if e.kind() == std::io::ErrorKind::NotFound {
+                    format!(
+                        "--pil: {QEMU} is not installed (Debian/Ubuntu: `sudo apt-get install qemu-system-arm`)"
+                    )
+                } else {
+                    format!("--pil: cannot start {QEMU}: {e}")
+                });
+            }
+        };
+        let mut qemu = Qemu { child, folder };
+        let stream = qemu.accept(&listener)?;
+        Ok((qemu, stream))
+    }
+
+    /// Waits for QEMU's connection, or for its exit (its error output then says why).
+    fn accept(&mut self, listener: &UnixListener) -> Result<UnixStream, String> {
+        listener.set_nonblocking(true).map_err(|e| e.to_string())?;
+        let start = Instant::now();
+        loop {
+            match listener.accept() {
+                Ok((stream, _)) => {
+                    stream.set_nonblocking(false).map_err(|e| e.to_string())?;
+                    return Ok(stream);
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
+                Err(e) => return Err(format!("--pil: waiting for {QEMU}: {e}")),
+            }
+            if let Ok(Some(status)) = self.child.try_wait() {
+                return Err(format!("--pil: {QEMU} exited ({status}) before connecting: {}", self.stderr()));
+            }
+            if start.elapsed() > CONNECT_TIMEOUT {
+                return Err(format!("--pil: {QEMU} did not connect within {} s", CONNECT_TIMEOUT.as_secs()));
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    /// What QEMU wrote to its error output, once it has exited (empty while it runs).
+    pub fn stderr(&mut self) -> String {
+        let mut text = String::new();
+        if matches!(self.child.try_wait(), Ok(Some(_)))
+            && let Some(e) = self.child.stderr.as_mut()
+        {
+            let _ = e.read_to_string(&mut text);
+        }
+        text.trim().to_string()
+    }
+}
+
+impl Drop for Qemu {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let _ = std::fs::remove_dir_all(&self.folder);
+    }
+}
