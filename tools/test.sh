@@ -18,6 +18,9 @@ if ! rustup target list --installed 2>/dev/null | grep -qx thumbv7em-none-eabihf
 fi
 rustup component list --installed 2>/dev/null | grep -q '^rustfmt' || rustup component add rustfmt >/dev/null
 rustup component list --installed 2>/dev/null | grep -q '^clippy' || rustup component add clippy >/dev/null
+# The Cortex-M7 emulator: the PIL flight among the tests (firmware/sitl/tests/pil.rs) and the
+# instruction counts at the end.
+command -v qemu-system-arm >/dev/null 2>&1 || apt_install qemu-system-arm
 if cargo nextest --version >/dev/null 2>&1; then runner=(cargo nextest run --workspace --no-fail-fast)
 else runner=(cargo test --workspace --no-fail-fast); fi
 
@@ -28,7 +31,7 @@ step "clippy (all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 
 step "no_std firmware crates for thumbv7em-none-eabihf"
-cargo build --quiet -p cyb-core -p cyb-protocol -p cyb-params -p cyb-endpoint --no-default-features \
+cargo build --quiet -p cyb-core -p cyb-protocol -p cyb-params -p cyb-endpoint -p cyb-pil-protocol --no-default-features \
     --target thumbv7em-none-eabihf --release
 
 step "tests"
@@ -104,9 +107,9 @@ cargo run --quiet --release -p cyb-tools --bin cyb-bench-mpc -- --check --python
 step "MAVLink endpoint flash and RAM on thumbv7em (ELF sections of two linked images)"
 cargo run --quiet --release -p cyb-tools --bin cyb-footprint
 
-step "Cortex-M7 instruction counts (QEMU mps2-an500)"
-command -v qemu-system-arm >/dev/null 2>&1 || apt_install qemu-system-arm
-# Host clippy sees only the firmware's stub `main`; lint the firmware itself for its target.
+step "Cortex-M7 instruction counts (QEMU mps2-an500) and the per-control-cycle budget at 480 MHz"
+# Host clippy sees only the firmwares' stub `main`s; lint the firmwares themselves for their target.
 cargo clippy --quiet --release -p cyb-m7-bench --target thumbv7em-none-eabihf -- -D warnings
+cargo clippy --quiet --release -p cyb-pil-fw --target thumbv7em-none-eabihf -- -D warnings
 # Every horizon N = 2 … 20 (about 10 s under QEMU); fails when a baselined row grew by more than 10 %.
 cargo run --quiet --release -p cyb-tools --bin cyb-m7-count -- --check-baseline tools/m7-baseline.json

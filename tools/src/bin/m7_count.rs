@@ -62,6 +62,9 @@ const PAPER_CLOCK_MHZ: f64 = 480.0;
 /// published; the table interpolates linearly between them.
 const PAPER_ENDPOINTS_US: [(u64, f64); 2] = [(2, 579.0), (20, 4302.0)];
 
+/// The clock the budget is held against [Hz]: the STM32H743's 480 MHz.
+const BUDGET_CLOCK_HZ: f64 = 480.0e6;
+
 /// The baseline name of the `N` = 20 solve row.
 const N20_ROW: &str = "MPCTC solve (N=20)";
 
@@ -408,6 +411,180 @@ fn print_report(report: &Report, slope: f64, flags: &str) {
     println!("calibration slope: {slope:.4} instructions per iteration (expected 2)");
     if let Some((used, available)) = report.stack {
         println!("stack high-water mark: {used} of {available} bytes");
+    }
+}
+
+/// The per-control-cycle budget: the counted operations at the rates the flight stack runs them,
+/// against a 480 MHz Cortex-M7.
+///
+/// Assumption: one instruction per cycle. The M7 is dual-issue, so it can retire more than one,
+/// but flash wait states, cache misses and FPU latencies cost cycles; an instruction count is an
+/// estimate of the cycles, not a bound. Every operation is taken at its largest count (the `max`
+/// column), at the rates of the simulator's default sensors (`cyb_sim::SensorsConfig`) and the
+/// stack's default loops (`StackConfig`): ESKF predict at the IMU rate, each update at its sensor's
+/// rate (the MoCap and GNSS updates arrive late and include their replay), INDI + WLS at the inner
+/// rate, MPCTC (`N` = 20, the whole `MpcController::update`) at the MPC rate. Not counted: the
+/// scheduler, supervisor and failsafe checks, the drivers and the MAVLink endpoint.
+///
+/// Three checks, indoors (MoCap) and outdoors (GNSS), each failing the run when over budget:
+///
+/// - the load per second, against 480 M instructions;
+/// - the 1 kHz tick of the high-priority task, ESKF predict and INDI + WLS, against its 1 ms;
+/// - the worst 10 ms period of the low-priority task, one MPCTC update and every late measurement
+///   update that can arrive in it (`⌈rate · 10 ms⌉` of each), against the time the 1 kHz ticks
+///   leave in it. The updates belong there, not in the 1 kHz tick: the GNSS update with its 50 ms
+///   replay alone is about three ticks' worth.
+mod budget {
+    use super::*;
+    use cyb_core::scheduler::StackConfig;
+    use cyb_sim::SensorsConfig;
+
+    /// One operation: what it is, its row, its calls per second, and whether it runs in the 1 kHz
+    /// tick (else in the low-priority task).
+    struct Line {
+        what: &'static str,
+        row: &'static str,
+        rate_hz: f64,
+        in_tick: bool,
+    }
+
+    /// The largest count of `row`.
+    fn max_of(report: &Report, row: &str) -> Result<u64, String> {
+        report
+            .rows
+            .iter()
+            .find(|r| r.name == row)
+            .map(|r| r.max)
+            .ok_or_else(|| format!("no row `{row}` counted"))
+    }
+
+    /// `part` of `whole` as "P % (margin M %)".
+    fn share(part: f64, whole: f64) -> String {
+        let load = part / whole;
+        format!("{:.1} % (margin {:.1} %)", 100.0 * load, 100.0 * (1.0 - load))
+    }
+
+    /// Prints the budget; returns what is over it.
+    pub fn print(report: &Report) -> Result<Vec<String>, String> {
+        let sensors = SensorsConfig::default();
+        let stack = StackConfig::default();
+        let lines = |what, row, rate_hz| {
+            [
+                Line {
+                    what: "ESKF predict",
+                    row: "ESKF predict (one 1 kHz IMU step)",
+                    rate_hz: sensors.imu.timing.rate_hz,
+                    in_tick: true,
+                },
+                Line {
+                    what: "INDI + WLS",
+                    row: "INDI + WLS (default, spin-up off)",
+                    rate_hz: f64::from(stack.inner_rate_hz),
+                    in_tick: true,
+                },
+                Line {
+                    what: "MPCTC (N=20)",
+                    row: "MPCTC update (N=20, whole MpcController::update)",
+                    rate_hz: f64::from(stack.mpc_rate_hz),
+                    in_tick: false,
+                },
+                Line { what, row, rate_hz, in_tick: false },
+                Line {
+                    what: "ESKF barometer",
+                    row: "ESKF barometer",
+                    rate_hz: sensors.baro.timing.rate_hz,
+                    in_tick: false,
+                },
+                Line {
+                    what: "ESKF magnetometer",
+                    row: "ESKF magnetometer heading",
+                    rate_hz: sensors.mag.timing.rate_hz,
+                    in_tick: false,
+                },
+            ]
+        };
+        let views = [
+            (
+                "indoors (MoCap)",
+                lines(
+                    "ESKF MoCap pose (5 ms late, replay)",
+                    "ESKF MoCap pose, 5 ms late at 200 Hz (with replay)",
+                    sensors.mocap.timing.rate_hz,
+                ),
+            ),
+            (
+                "outdoors (GNSS)",
+                lines(
+                    "ESKF GNSS pos+vel (50 ms late, replay)",
+                    "ESKF GNSS pos+vel, 50 ms late at 10 Hz (with replay)",
+                    SensorsConfig::outdoor().gnss.timing.rate_hz,
+                ),
+            ),
+        ];
+        let tick_s = 1.0 / f64::from(stack.inner_rate_hz);
+        let period_s = 1.0 / f64::from(stack.mpc_rate_hz);
+        let mut over = Vec::new();
+        println!();
+        println!(
+            "Per-control-cycle budget at {:.0} MHz, assuming 1 instruction per cycle (largest counts; the \
+             scheduler, drivers and endpoint are not counted):",
+            BUDGET_CLOCK_HZ / 1e6
+        );
+        for (name, lines) in &views {
+            println!();
+            println!("| {name} | task | instructions per call (max) | calls/s | instructions/s |");
+            println!("|---|---|---:|---:|---:|");
+            let (mut per_s, mut tick, mut period) = (0.0, 0.0, 0.0);
+            for l in lines {
+                let n = max_of(report, l.row)? as f64;
+                per_s += n * l.rate_hz;
+                if l.in_tick {
+                    tick += n;
+                } else {
+                    // The most calls one period can hold.
+                    period += n * (l.rate_hz * period_s - 1e-9).ceil();
+                }
+                let task = if l.in_tick { "1 kHz tick" } else { "low priority" };
+                println!(
+                    "| {} | {task} | {} | {} | {} |",
+                    l.what,
+                    grouped(n as u64),
+                    l.rate_hz,
+                    grouped((n * l.rate_hz).round() as u64)
+                );
+            }
+            println!("| **total** | | | | **{}** |", grouped(per_s.round() as u64));
+            let tick_budget = BUDGET_CLOCK_HZ * tick_s;
+            let period_budget = BUDGET_CLOCK_HZ * period_s - tick * (period_s / tick_s);
+            println!(
+                "- per second: {} of {}: {}",
+                grouped(per_s.round() as u64),
+                grouped(BUDGET_CLOCK_HZ as u64),
+                share(per_s, BUDGET_CLOCK_HZ)
+            );
+            println!(
+                "- 1 kHz tick: {} of {}: {}",
+                grouped(tick as u64),
+                grouped(tick_budget as u64),
+                share(tick, tick_budget)
+            );
+            println!(
+                "- worst 10 ms period of the low-priority task: {} of the {} the ticks leave: {}",
+                grouped(period as u64),
+                grouped(period_budget.max(0.0) as u64),
+                share(period, period_budget)
+            );
+            for (what, used, budget) in [
+                ("per second", per_s, BUDGET_CLOCK_HZ),
+                ("1 kHz tick", tick, tick_budget),
+                ("10 ms period", period, period_budget),
+            ] {
+                if used > budget {
+                    over.push(format!("{name}: the {what} is over budget ({})", share(used, budget)));
+                }
+            }
+        }
+        Ok(over)
     }
 }
 
@@ -992,6 +1169,10 @@ fn run(args: &Args) -> Result<Result<(), String>, String> {
         Err(e) => return Ok(Err(e)),
     };
     print_report(&report, slope, &flags);
+    let over_budget = match budget::print(&report) {
+        Ok(over) => over,
+        Err(e) => return Ok(Err(format!("the budget: {e}"))),
+    };
     match analyse_elf(&elf) {
         Ok(flash) => {
             print_components(&report, &flash);
@@ -1027,6 +1208,7 @@ fn run(args: &Args) -> Result<Result<(), String>, String> {
         failures
             .push(format!("rows with faults (their counts are not representative): {}", faulty.join(", ")));
     }
+    failures.extend(over_budget);
     if let Some(baseline) = &baseline {
         let grown = check_baseline(baseline, &medians);
         if !grown.is_empty() {
