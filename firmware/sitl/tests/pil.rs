@@ -71,6 +71,36 @@ fn the_firmware_in_qemu_flies_the_slow_circle_as_the_sitl_does() {
 }
 
 #[test]
+fn a_firmware_that_stops_answering_fails_naming_the_step_and_its_time() {
+    use cyb_core::trajectory::{PiecewisePolynomial, PolySegment};
+    use cyb_pil_protocol::Step;
+    use cyb_sitl::flight_core::FlightCore;
+    if !qemu_present() {
+        eprintln!(
+            "skipped: {} is not installed (apt-get install qemu-system-arm)",
+            cyb_sitl::pil::qemu::QEMU
+        );
+        return;
+    }
+    let elf = build_firmware();
+    let table = cyb_params::ParamTable::new(&cyb_core::vehicle::VehicleParams::reference());
+    let hold = PolySegment::hold(cyb_core::frames::Vec3::zeros(), 0.0, 1.0);
+    let trajectory = PiecewisePolynomial::from_segments(&[hold]).unwrap();
+    let mut core =
+        cyb_sitl::pil::PilCore::start(&elf, &table, true, &trajectory).expect("the firmware starts");
+    let step =
+        |time_us| Step { time_us, samples: Default::default(), arm_and_start: false, covariance: false };
+    let reply = core.step(&step(0)).expect("a running firmware answers");
+    assert!(!reply.armed);
+    // Freeze the emulator (it is killed when `core` drops, stopped or not).
+    let frozen = Command::new("kill").args(["-STOP", &core.qemu_pid().to_string()]).status().unwrap();
+    assert!(frozen.success());
+    core.set_timeout(std::time::Duration::from_millis(500)).unwrap();
+    let e = core.step(&step(1000)).expect_err("a frozen firmware does not answer");
+    assert_eq!(e, "--pil: step 1 (sim time 0.001 s): no answer within 0.5 s");
+}
+
+#[test]
 fn a_missing_firmware_says_how_to_build_it() {
     let dir = std::env::temp_dir().join(format!("cyb-pil-test-{}", std::process::id()));
     let elf = dir.join("no-such-firmware.elf");

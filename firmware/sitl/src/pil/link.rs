@@ -57,6 +57,11 @@ impl Link {
         Ok(Self { writer: stream, reader, out: vec![0; MAX_FRAME_BYTES], frame: Vec::new(), bytes: (0, 0) })
     }
 
+    /// Waits at most `timeout` for each reply from now on.
+    pub fn set_timeout(&mut self, timeout: Duration) -> std::io::Result<()> {
+        self.writer.set_read_timeout(Some(timeout))
+    }
+
     /// Sends `request` and returns its reply.
     pub fn exchange(&mut self, request: &Request) -> Result<Reply, LinkError> {
         let frame = encode(request, &mut self.out).map_err(|_| {

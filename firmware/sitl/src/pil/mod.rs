@@ -85,6 +85,16 @@ impl PilCore {
         Ok(core)
     }
 
+    /// Waits at most `timeout` for each reply from now on (default [`REPLY_TIMEOUT`]).
+    pub fn set_timeout(&mut self, timeout: Duration) -> Result<(), String> {
+        self.link.set_timeout(timeout).map_err(|e| format!("--pil: {e}"))
+    }
+
+    /// The emulator's process id.
+    pub fn qemu_pid(&self) -> u32 {
+        self.qemu.pid()
+    }
+
     /// Bytes sent to and received from the firmware so far.
     pub fn bytes(&self) -> (u64, u64) {
         self.link.bytes

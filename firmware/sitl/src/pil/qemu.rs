@@ -95,6 +95,11 @@ impl Qemu {
         }
     }
 
+    /// The emulator's process id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
     /// What QEMU wrote to its error output, once it has exited (empty while it runs).
     pub fn stderr(&mut self) -> String {
         let mut text = String::new();
