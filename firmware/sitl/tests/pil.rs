@@ -6,6 +6,7 @@
 //! `thumbv7em-none-eabihf` target (the test builds the release ELF with cargo). About 80 s.
 
 use cyb_sitl::{FlightOptions, fly_file};
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -29,6 +30,18 @@ fn qemu_present() -> bool {
     Command::new(cyb_sitl::pil::qemu::QEMU).arg("--version").output().is_ok_and(|o| o.status.success())
 }
 
+/// `cyb-sitl fly --json ARGS` of the slow circle, and its report.
+fn fly_circle(extra: &[&str]) -> serde_json::Value {
+    let mission = root().join("missions/data/indoor_circle_slow.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_cyb-sitl"))
+        .args(["fly", "--mission", mission.to_str().unwrap(), "--json"])
+        .args(extra)
+        .output()
+        .expect("cyb-sitl runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("one JSON report")
+}
+
 #[test]
 fn the_firmware_in_qemu_flies_the_slow_circle_as_the_sitl_does() {
     if !qemu_present() {
@@ -39,35 +52,31 @@ fn the_firmware_in_qemu_flies_the_slow_circle_as_the_sitl_does() {
         return;
     }
     let elf = build_firmware();
-    let mission = root().join("missions/data/indoor_circle_slow.toml");
-    let sitl = fly_file(&mission, &FlightOptions::default()).expect("the SITL flies").report;
-    let options = FlightOptions { pil: Some(elf), ..FlightOptions::default() };
-    let pil = fly_file(&mission, &options).expect("the PIL flight flies").report;
+    let sitl = fly_circle(&[]);
+    let pil = fly_circle(&["--pil", "--pil-elf", elf.to_str().unwrap()]);
+    let f = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k} in {r}"));
     eprintln!(
         "tracking RMS: SITL {:.5} m, PIL {:.5} m; PIL {:.1} s wall for {:.1} s simulated (RTF {:.2})",
-        sitl.tracking_rms_m, pil.tracking_rms_m, pil.wall_time_s, pil.sim_time_s, pil.realtime_factor
+        f(&sitl, "tracking_rms_m"),
+        f(&pil, "tracking_rms_m"),
+        f(&pil, "wall_time_s"),
+        f(&pil, "sim_time_s"),
+        f(&pil, "realtime_factor")
     );
-    assert!(sitl.completed && !sitl.crashed, "{sitl}");
-    assert!(pil.completed && !pil.crashed, "{pil}");
-    assert_eq!(pil.final_mode, "disarmed");
-    assert!(pil.tracking_samples > 1000, "the trajectory flew: {} samples", pil.tracking_samples);
-    let within = |a: f64, b: f64| (a - b).abs() <= 0.2 * b;
-    assert!(
-        within(pil.tracking_rms_m, sitl.tracking_rms_m),
-        "{} vs {}",
-        pil.tracking_rms_m,
-        sitl.tracking_rms_m
-    );
-    assert!(
-        within(pil.rms_error_true_m, sitl.rms_error_true_m),
-        "{} vs {}",
-        pil.rms_error_true_m,
-        sitl.rms_error_true_m
-    );
+    for r in [&sitl, &pil] {
+        assert_eq!(r["completed"], true, "{r}");
+        assert_eq!(r["crashed"], false, "{r}");
+        assert_eq!(r["final_mode"], "disarmed", "{r}");
+    }
+    assert!(f(&pil, "tracking_samples") > 1000.0, "the trajectory flew: {pil}");
+    for k in ["tracking_rms_m", "tracking_max_m", "rms_error_true_m"] {
+        let (a, b) = (f(&pil, k), f(&sitl, k));
+        assert!((a - b).abs() <= 0.2 * b, "{k}: PIL {a} against SITL {b}");
+    }
     // The report's counters come from the firmware's stack: the same inputs give the same counts.
-    assert_eq!(pil.estimator.applied, sitl.estimator.applied);
-    assert_eq!(pil.indi.as_ref().map(|i| i.ticks), sitl.indi.as_ref().map(|i| i.ticks));
-    assert!(pil.indi.as_ref().is_some_and(|i| i.ticks > 10_000));
+    assert_eq!(pil["estimator"]["applied"], sitl["estimator"]["applied"]);
+    assert_eq!(pil["indi"]["ticks"], sitl["indi"]["ticks"]);
+    assert!(f(&pil["indi"], "ticks") > 10_000.0, "{pil}");
 }
 
 #[test]
