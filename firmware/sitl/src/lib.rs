@@ -6,12 +6,14 @@
 
 pub mod demonstrations;
 pub mod flight;
+pub mod flight_core;
 pub mod flight_log;
 pub mod fly_flags;
 pub mod metrics;
 pub mod model_errors;
 pub mod odometry_faults;
 pub mod param_flags;
+pub mod pil;
 pub mod rate_step;
 pub mod report;
 pub mod run;
