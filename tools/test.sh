@@ -36,6 +36,9 @@ cargo build --quiet -p cyb-core -p cyb-protocol -p cyb-params -p cyb-endpoint -p
 
 step "tests"
 "${runner[@]}"
+# The parameter table alone builds the core with the geometric outer loop only, so its refusal of a
+# controller this build lacks runs (the workspace build above unifies every variant in).
+cargo test --quiet -p cyb-params
 
 step "doc tests"
 cargo test --workspace --doc --quiet
@@ -99,6 +102,15 @@ cargo run --quiet --release -p cyb-tools --bin cyb-mpc-sweep -- --check
 cargo run --quiet --release -p cyb-tools --bin cyb-mpc-sweep -- --ablation
 cargo run --quiet --release -p cyb-tools --bin cyb-mpc-sweep -- --check --seeds 1 --min-vmax-mps 30 \
     missions/data/outdoor_splits-super_fast.toml
+
+step "Learned outer controller: nn beside MPCTC and geometric on the indoor slow and mid missions, and a short training run (release)"
+# Fails when an nn flight does not complete or crashes (docs/nn.md).
+cargo run --quiet --release -p cyb-tools --bin cyb-nn -- eval --check --seeds 3
+"$venv/bin/pip" install --quiet --disable-pip-version-check -r tools/nn/requirements.txt
+# The whole pipeline on a few flights and epochs (the baked policy is `cyb-nn train` with its defaults).
+cargo run --quiet --release -p cyb-tools --bin cyb-nn -- train --flights 5 --rounds 1 --epochs 5 \
+    --round-epochs 3 --python "$venv/bin/python" --out target/nn-train/ci-smoke.cybnn --work-dir target/nn-train/ci
+cargo run --quiet --release -p cyb-tools --bin cyb-bench-nn -- --batches 5
 
 step "MPC solve time on the host, side by side with CasADi (IPOPT, one-iteration SQP) on the same instances"
 "$venv/bin/pip" install --quiet --disable-pip-version-check -r tools/casadi/requirements.txt

@@ -177,14 +177,20 @@ mod tests {
     #[test]
     fn a_controller_this_build_lacks_is_refused_and_named() {
         let mut t = table();
-        // Whichever build tests this (a workspace build may unify the MPCs in), `nn` is never in it.
-        let lacking = OuterKind::ALL.iter().position(|k| !k.is_compiled()).unwrap();
-        let name = OuterKind::ALL[lacking].name();
-        let e = t.set(P::CtlOuter, lacking as f32).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            format!("CTL_OUTER = {lacking}: '{name}' is not compiled into this firmware")
-        );
+        // This crate alone builds the core with geometric only; a workspace build unifies every
+        // outer loop in, and then each one is accepted.
+        for (i, kind) in OuterKind::ALL.iter().enumerate() {
+            let r = t.set(P::CtlOuter, i as f32);
+            if kind.is_compiled() {
+                assert!(r.is_ok(), "{}: {r:?}", kind.name());
+            } else {
+                assert_eq!(
+                    r.unwrap_err().to_string(),
+                    format!("CTL_OUTER = {i}: '{}' is not compiled into this firmware", kind.name())
+                );
+            }
+            let _ = t.set(P::CtlOuter, 0.0);
+        }
         assert_eq!(t.get(P::CtlOuter), 0.0);
         let pid = InnerKind::ALL.iter().position(|k| *k == InnerKind::Pid).unwrap() as f32;
         assert!(t.set(P::CtlInner, pid).is_ok());

@@ -291,15 +291,19 @@ fn a_combination_the_table_refuses_is_reported_at_its_lines() {
     let errors = check_combination(&file, &reference()).unwrap_err();
     let message = errors.to_string();
     let lines: Vec<_> = errors.errors().iter().map(|e| (e.line, e.problem.id())).collect();
-    // Whichever of the two INDI values was set first, the other is refused; `nn` is in no build.
-    assert_eq!(lines.len(), 2, "{message}");
+    // Whichever of the two INDI values was set first, the other is refused; `nn` is refused where
+    // it is not compiled in (this crate's own build; a workspace build unifies it in).
+    let nn = cyb_core::variants::OuterKind::Nn.is_compiled();
+    assert_eq!(lines.len(), if nn { 1 } else { 2 }, "{message}");
     assert!(lines[0] == (2, Some(P::IndiSyncHz)) || lines[0] == (3, Some(P::LoopInnerHz)), "{message}");
-    assert_eq!(lines[1], (4, Some(P::CtlOuter)), "{message}");
     assert!(message.contains("the INDI configuration would be invalid"), "{message}");
-    assert!(
-        message.ends_with("vehicle.toml:4: CTL_OUTER = 3: 'nn' is not compiled into this firmware"),
-        "{message}"
-    );
+    if !nn {
+        assert_eq!(lines[1], (4, Some(P::CtlOuter)), "{message}");
+        assert!(
+            message.ends_with("vehicle.toml:4: CTL_OUTER = 3: 'nn' is not compiled into this firmware"),
+            "{message}"
+        );
+    }
     assert!(errors.errors().iter().all(|e| matches!(e.problem, Problem::Refused(_))));
     assert!(errors.accepted().get(P::IndiRateKx) == Some(100.0));
 }

@@ -5,6 +5,7 @@ pub mod lossy;
 pub mod mpc_instances;
 pub mod nn;
 pub mod paper;
+pub mod parallel;
 
 use std::path::{Path, PathBuf};
 

@@ -1,17 +1,14 @@
 //! The learned outer controller's operations counted: one `nn` outer update (the features of the
 //! state against the plan, the baked policy's MLP, its geometric prior and the clamps) and the MLP
-//! forward pass alone.
-//!
-//! The plan is a circle of radius 2 m at 1 rad/s; each call's state is a point on it, off by a few
-//! centimetres and tilted a little, built untimed before the call.
+//! forward pass alone, on `cyb_bench_scenarios::outer`'s circle (as `cyb-bench-nn` on the host).
+//! Each call's inputs are built untimed before it.
 
 use crate::counter::{InstructionCounter, Summary};
+use cyb_bench_scenarios::outer::{Circle, step};
 use cyb_core::control::outer::nn::features::{FEATURES, features};
 use cyb_core::control::outer::{GeometricGains, NnController};
-use cyb_core::frames::{Attitude, Vec3};
-use cyb_core::graph::{OuterController, Trajectory};
-use cyb_core::time::TimeUs;
-use cyb_core::types::{FlatOutput, Reference, VehicleState};
+use cyb_core::graph::OuterController;
+use cyb_core::types::{Reference, VehicleState};
 use cyb_core::vehicle::VehicleParams;
 
 /// One counted row.
@@ -24,27 +21,6 @@ pub struct Row {
     pub faults: u32,
 }
 
-struct Circle;
-
-impl Trajectory for Circle {
-    fn duration_s(&self) -> f32 {
-        60.0
-    }
-    fn evaluate(&self, t: f32) -> FlatOutput {
-        let (s, c) = libm::sincosf(t);
-        FlatOutput {
-            position_m: Vec3::new(2.0 * c, 2.0 * s, 1.0),
-            velocity_mps: Vec3::new(-2.0 * s, 2.0 * c, 0.0),
-            acceleration_mps2: Vec3::new(-2.0 * c, -2.0 * s, 0.0),
-            jerk_mps3: Vec3::new(2.0 * s, -2.0 * c, 0.0),
-            snap_mps4: Vec3::new(2.0 * c, 2.0 * s, 0.0),
-            yaw_rad: 0.0,
-            yaw_rate_radps: 0.0,
-            yaw_accel_radps2: 0.0,
-        }
-    }
-}
-
 struct Bench {
     controller: NnController,
     state: VehicleState,
@@ -54,18 +30,7 @@ struct Bench {
 }
 
 fn prepare(b: &mut Bench, k: u32) {
-    let t = 0.004 * k as f32;
-    let f = Circle.evaluate(t);
-    let wobble = libm::sinf(3.0 * t);
-    b.reference = Reference { time: TimeUs(u64::from(k) * 4000), trajectory_time_s: t, flat: f };
-    b.state = VehicleState {
-        time: b.reference.time,
-        position_m: f.position_m + Vec3::new(0.03 * wobble, -0.02, 0.01),
-        velocity_mps: f.velocity_mps,
-        attitude: Attitude::from_euler_rad(0.05 * wobble, -0.1, 0.02),
-        body_rate_radps: Vec3::new(0.2 * wobble, 0.1, 0.0),
-        acceleration_mps2: f.acceleration_mps2,
-    };
+    (b.state, b.reference) = step(u64::from(k));
     b.features = features(&b.state, &b.reference, &Circle);
 }
 
@@ -91,7 +56,11 @@ pub fn count(counter: &InstructionCounter) -> Option<[Row; 2]> {
         core::hint::black_box(y);
     });
     Some([
-        Row { name: "NN outer update (features + MLP + prior)", summary: update, faults: update_faults },
+        Row {
+            name: "NN outer update (features + MLP + geometric prior)",
+            summary: update,
+            faults: update_faults,
+        },
         Row { name: "NN MLP forward (62-64-64-4, tanh)", summary: forward, faults: 0 },
     ])
 }

@@ -72,7 +72,8 @@ pub struct FlightOptions {
     /// Write the flight's log here ([`crate::flight_log`]); the file is replaced.
     pub log: Option<PathBuf>,
     /// Record a [`Demonstration`] at every outer step of the mission trajectory (for training the
-    /// learned policy); the stack must not emulate the solve delay.
+    /// learned policy). Labelled by the flying controller itself, they need the stack not to
+    /// emulate the solve delay.
     pub record_demonstrations: bool,
     /// With [`FlightOptions::record_demonstrations`]: an MPCTC with this tuning rides along and
     /// labels each step (DAgger), instead of the flying controller labelling its own.
@@ -668,7 +669,9 @@ fn check_pil(
         return refuse("recording demonstrations reads the in-process stack; fly without --pil");
     }
     if options.nn_policy.is_some() {
-        return refuse("the firmware flies its baked policy; --nn-policy loads one into the in-process stack only");
+        return refuse(
+            "the firmware flies its baked policy; --nn-policy loads one into the in-process stack only",
+        );
     }
     let snap = table.snapshot();
     let base =

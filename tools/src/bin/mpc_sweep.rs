@@ -14,10 +14,10 @@ use clap::Parser;
 use cyb_core::control::outer::MpcTuning;
 use cyb_core::variants::OuterKind;
 use cyb_sitl::{FlightOptions, FlightReport, fly_file};
+use cyb_tools::parallel::par_map;
 use cyb_tools::{paper, workspace_root};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::Mutex;
 
 #[derive(Parser)]
 #[command(name = "cyb-mpc-sweep", about = "MPCTC on the indoor reference missions, over seeds")]
@@ -121,31 +121,11 @@ fn default_missions(root: &Path) -> Vec<PathBuf> {
 
 /// Flies every (mission, options) job on `jobs` threads, in order.
 fn fly_all(jobs: &[(PathBuf, FlightOptions)], threads: usize) -> Result<Vec<FlightReport>, String> {
-    let results: Mutex<Vec<Option<Result<FlightReport, String>>>> = Mutex::new(vec![None; jobs.len()]);
-    let next = Mutex::new(0usize);
-    std::thread::scope(|s| {
-        for _ in 0..threads.max(1) {
-            s.spawn(|| {
-                loop {
-                    let i = {
-                        let mut n = next.lock().unwrap_or_else(|e| e.into_inner());
-                        let i = *n;
-                        *n += 1;
-                        i
-                    };
-                    let Some((path, options)) = jobs.get(i) else { break };
-                    let r = fly_file(path, options).map(|o| o.report).map_err(|e| e.to_string());
-                    results.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(r);
-                }
-            });
-        }
-    });
-    results
-        .into_inner()
-        .unwrap_or_else(|e| e.into_inner())
-        .into_iter()
-        .map(|r| r.unwrap_or_else(|| Err("not flown".into())))
-        .collect()
+    par_map(jobs, threads, |(path, options)| {
+        fly_file(path, options).map(|o| o.report).map_err(|e| e.to_string())
+    })
+    .into_iter()
+    .collect()
 }
 
 fn name_of(path: &Path) -> String {

@@ -16,7 +16,8 @@ use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};
 use cyb_missions::{FlightPlanOptions, Mission};
 use cyb_sitl::demonstrations::Demonstration;
 use cyb_sitl::{FlightOptions, fly};
-use cyb_tools::nn::{dataset, evaluation, fit, missions, parallel::par_map};
+use cyb_tools::nn::{dataset, evaluation, fit, missions};
+use cyb_tools::parallel::par_map;
 use cyb_tools::workspace_root;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -45,16 +46,16 @@ struct TrainArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Randomised flights per round.
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = 40)]
     flights: usize,
     /// DAgger rounds after the behaviour-cloning round (0: behaviour cloning only).
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 1)]
     rounds: usize,
     /// Epochs of the fit after the last round.
-    #[arg(long, default_value_t = 150)]
+    #[arg(long, default_value_t = 200)]
     epochs: usize,
     /// Epochs of the fits between rounds.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 60)]
     round_epochs: usize,
     /// DAgger rows farther than this from the reference are dropped [m]: there the expert's
     /// labels are saturated recoveries, far from what the policy flies.

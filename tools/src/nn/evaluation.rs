@@ -2,7 +2,7 @@
 //! missions and seeds (INDI, ESKF on MoCap, the SITL's emulated MPC solve delay, as
 //! `cyb-mpc-sweep` flies them).
 
-use super::parallel::par_map;
+use crate::parallel::par_map;
 use cyb_core::control::outer::nn::NnPolicy;
 use cyb_core::scheduler::Selection;
 use cyb_core::variants::{EstimatorKind, InnerKind, OuterKind};

@@ -6,4 +6,3 @@ pub mod dataset;
 pub mod evaluation;
 pub mod fit;
 pub mod missions;
-pub mod parallel;

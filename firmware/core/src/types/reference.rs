@@ -54,3 +54,10 @@ pub struct Reference {
     /// The sampled flat output.
     pub flat: FlatOutput,
 }
+
+impl Reference {
+    /// True when the flat output and the trajectory time are finite.
+    pub fn is_finite(&self) -> bool {
+        self.flat.is_finite() && self.trajectory_time_s.is_finite()
+    }
+}

@@ -174,7 +174,7 @@ impl OuterController for MpcController {
         if let Some(fault) = self.latched {
             return Err(fault);
         }
-        if !state.is_finite() || !reference.flat.is_finite() || !reference.trajectory_time_s.is_finite() {
+        if !state.is_finite() || !reference.is_finite() {
             return Err(ControlFault::NonFiniteInput);
         }
         let now = reference.time;

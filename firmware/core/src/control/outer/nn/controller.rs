@@ -85,7 +85,7 @@ impl OuterController for NnController {
         if let Some(fault) = self.latched {
             return Err(fault);
         }
-        if !state.is_finite() || !reference.flat.is_finite() || !reference.trajectory_time_s.is_finite() {
+        if !state.is_finite() || !reference.is_finite() {
             return Err(ControlFault::NonFiniteInput);
         }
         let x = features(state, reference, plan);

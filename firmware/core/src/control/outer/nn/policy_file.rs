@@ -373,7 +373,7 @@ impl NnPolicy {
 fn read_into(index: usize, bytes: &[u8], dst: &mut [f32]) -> Result<(), PolicyError> {
     let tensor = TENSOR_NAMES[index];
     if bytes.len() != dst.len() * 4 {
-        let found = if bytes.len() % 4 == 0 { bytes.len() / 4 } else { bytes.len() };
+        let found = if bytes.len().is_multiple_of(4) { bytes.len() / 4 } else { bytes.len() };
         return Err(PolicyError::TensorLength { tensor, found, expected: dst.len() });
     }
     for (i, (d, b)) in dst.iter_mut().zip(bytes.chunks_exact(4)).enumerate() {
@@ -520,7 +520,8 @@ pub(crate) mod tests {
             h.max_position_error_m = 0.0;
             h
         };
-        let cases: [(fn(PolicyHeader) -> PolicyHeader, PolicyError, &str); 5] = [
+        type Edit = fn(PolicyHeader) -> PolicyHeader;
+        let cases: [(Edit, PolicyError, &str); 5] = [
             (magic, PolicyError::Magic { found: *b"ONNX" }, "not a policy file"),
             (version, PolicyError::FormatVersion { found: 2 }, "format version 2"),
             (features, PolicyError::FeatureSet { found: FEATURE_SET + 1 }, "feature set"),

@@ -1,4 +1,5 @@
-//! Flights on several threads: each item once, results in the items' order.
+//! Flights on several threads (`cyb-mpc-sweep`, `cyb-nn`): each item once, results in the items'
+//! order.
 
 use std::sync::Mutex;
 
