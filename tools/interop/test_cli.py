@@ -106,6 +106,30 @@ def test_slow_mission_uploaded_flown_to_completion_and_landed(vehicle_link):
     assert s["position_ned_m"][2] == pytest.approx(0.0, abs=0.1), s
 
 
+def test_the_learned_policy_is_selected_and_flies_the_uploaded_mission(udp_link):
+    # `nn` is one more compiled-in outer loop: selected on the ground like any other, it flies the
+    # takeoff, the uploaded circle and the landing (docs/nn.md).
+    cyb(udp_link, "ctrl", "set", "--outer", "nn", check=0)
+    ctrl = cyb(udp_link, "ctrl", "list", "--json", check=0).json()
+    assert ctrl["outer"]["selected"] == "nn" and "nn" in ctrl["outer"]["compiled"], ctrl
+    cyb(udp_link, "arm", check=0)
+    cyb(udp_link, "takeoff", "1.0", "--wait", check=0)
+    s = status(udp_link)
+    assert s["phase"] == "hover" and s["position_ned_m"][2] == pytest.approx(-1.0, abs=0.15), s
+    cyb(udp_link, "traj", "upload", str(SLOW_MISSION), "--frame", "relative", check=0)
+    cyb(udp_link, "fly", check=0)
+    wait_status(udp_link, lambda s: s["phase"] == "trajectory", 5, "trajectory started")
+    watched = cyb(udp_link, "watch", "controller", "--count", "5", "--json", check=0).json_lines()
+    errors = [w["msg"]["tracking_error"] for w in watched]
+    assert errors and max(errors) < 0.2, watched
+    s = wait_status(udp_link, lambda s: s["trajectory"]["state"] == "finished", 40, "trajectory finished")
+    assert s["phase"] == "hover", s
+    cyb(udp_link, "land", "--wait", check=0)
+    s = status(udp_link)
+    assert (s["phase"], s["armed"]) == ("disarmed", False), s
+    assert cyb(udp_link, "ctrl", "list", "--json", check=0).json()["outer"]["selected"] == "nn"
+
+
 def test_arm_disarm_and_kill(vehicle_link):
     r = cyb(vehicle_link, "arm", "--json", check=0).json()
     assert r["ok"] and r["result"] == "ACCEPTED", r
