@@ -106,7 +106,7 @@ struct FlyArgs {
     /// Inner controller (default: indi).
     #[arg(long)]
     inner: Option<String>,
-    /// With `--outer nn`: fly this policy file (as `cyb-nn-train` writes it) instead of the one
+    /// With `--outer nn`: fly this policy file (as `cyb-nn train` writes it) instead of the one
     /// baked into the firmware. A file that fails its checks is refused, naming what failed.
     #[arg(long, value_name = "FILE.cybnn")]
     nn_policy: Option<PathBuf>,

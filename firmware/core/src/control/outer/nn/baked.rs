@@ -1,5 +1,5 @@
 //! The policy compiled into the firmware: `firmware/core/policies/nn_outer.cybnn`, written by
-//! `cyb-nn-train` (docs/nn.md).
+//! `cyb-nn train` (docs/nn.md).
 //!
 //! The build checks the file's CRC, magic, format version, feature set and layer sizes at compile
 //! time, so a firmware whose baked policy would be refused does not build; the tensors are checked
@@ -14,7 +14,7 @@ pub const BAKED_POLICY: &[u8] = include_bytes!("../../../../policies/nn_outer.cy
 const _: () = assert!(
     header_is_sound(BAKED_POLICY),
     "firmware/core/policies/nn_outer.cybnn is not a policy file for this build (CRC, magic, format \
-     version, feature set or layer sizes): retrain it with cyb-nn-train (docs/nn.md)"
+     version, feature set or layer sizes): retrain it with cyb-nn train (docs/nn.md)"
 );
 
 /// The baked policy, parsed.

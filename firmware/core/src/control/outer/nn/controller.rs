@@ -18,7 +18,7 @@
 //!
 //! [`PolicyHeader::max_position_error_m`]: super::PolicyHeader::max_position_error_m
 
-use super::features::{FEATURES, features};
+use super::features::features;
 use super::policy_file::{NnPolicy, Prior};
 use crate::control::outer::{GeometricController, GeometricGains};
 use crate::frames::Vec3;
@@ -33,14 +33,13 @@ pub struct NnController {
     policy: NnPolicy,
     geometric: GeometricController,
     latched: Option<ControlFault>,
-    last_features: [f32; FEATURES],
 }
 
 impl NnController {
     /// A controller flying `policy` on `vehicle`; a residual policy's geometric prior uses `gains`.
     pub fn new(vehicle: VehicleParams, gains: GeometricGains, policy: NnPolicy) -> Self {
         let geometric = GeometricController::new(vehicle, gains);
-        Self { vehicle, policy, geometric, latched: None, last_features: [0.0; FEATURES] }
+        Self { vehicle, policy, geometric, latched: None }
     }
 
     /// A controller flying the policy baked into this build ([`super::baked_policy`]).
@@ -64,11 +63,6 @@ impl NnController {
         self.reset();
     }
 
-    /// The features of the last update.
-    pub fn last_features(&self) -> &[f32; FEATURES] {
-        &self.last_features
-    }
-
     /// The fault latched, if the controller has given up.
     pub fn latched_fault(&self) -> Option<ControlFault> {
         self.latched
@@ -89,7 +83,6 @@ impl OuterController for NnController {
             return Err(ControlFault::NonFiniteInput);
         }
         let x = features(state, reference, plan);
-        self.last_features = x;
         // Rows 0..3 are p_r(τ₀) − p.
         let error_m = libm::sqrtf(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
         if error_m > self.policy.header.max_position_error_m {

@@ -7,7 +7,7 @@
 //! - [`baked`]: the policy compiled into the firmware, checked at build time.
 //! - [`controller`]: the outer loop and its guards.
 //!
-//! Training: `cyb-nn-train` (tools/, docs/nn.md).
+//! Training: `cyb-nn train` (tools/, docs/nn.md).
 
 mod baked;
 mod controller;

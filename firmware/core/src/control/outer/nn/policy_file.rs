@@ -188,7 +188,7 @@ impl fmt::Display for PolicyError {
             PolicyError::FeatureSet { found } => write!(
                 f,
                 "trained on feature set {found}; this build computes feature set {FEATURE_SET} \
-                 (retrain with cyb-nn-train)"
+                 (retrain with cyb-nn train)"
             ),
             PolicyError::LayerSizes { found } => write!(
                 f,
