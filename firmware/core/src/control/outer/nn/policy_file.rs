@@ -566,6 +566,27 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn no_truncation_or_rewritten_byte_parses_or_panics() {
+        // With the CRC redone after each edit, the checks behind the CRC must refuse it too (or,
+        // for an edit inside a tensor's values, parse to a finite policy): never a panic.
+        let bytes = encoded(&random_policy(8, Activation::Tanh));
+        for cut in (0..bytes.len() - 4).step_by(97) {
+            assert!(NnPolicy::parse(&bytes[..cut]).is_err(), "cut at {cut}");
+            let fresh = with_fresh_crc([&bytes[..cut], &[0, 0, 0, 0][..]].concat());
+            assert!(NnPolicy::parse(&fresh).is_err(), "cut at {cut}, CRC redone");
+        }
+        for at in (0..bytes.len() - 4).step_by(89) {
+            for v in [0x00, 0x7f, 0x80, 0xff] {
+                let mut edit = bytes.clone();
+                edit[at] = v;
+                if let Ok(p) = NnPolicy::parse(&with_fresh_crc(edit)) {
+                    assert!(p.net.is_finite(), "byte {at} = {v:#x}");
+                }
+            }
+        }
+    }
+
+    #[test]
     fn an_encode_into_a_short_buffer_says_so() {
         let mut small = [0u8; 1000];
         assert_eq!(random_policy(1, Activation::Tanh).encode(&mut small), Err(PolicyError::BufferTooSmall));
