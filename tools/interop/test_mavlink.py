@@ -116,11 +116,18 @@ def test_an_out_of_range_set_is_refused_echoing_the_value_and_naming_the_range(v
     vehicle.mav.param_set_send(1, 1, b"INDI_RATE_K_X", float("nan"), M.MAV_PARAM_TYPE_REAL32)
     echo = wait(vehicle, "PARAM_VALUE", cond=lambda p: p.param_id == "INDI_RATE_K_X")
     assert echo.param_value == 70.0
-    # In range, but a controller this build lacks: refused the same way, and named.
-    vehicle.mav.param_set_send(1, 1, b"CTL_OUTER", 3.0, M.MAV_PARAM_TYPE_INT32)
+    # A controller index past the last one the project knows: refused, echoing the value in force.
+    # (Every known controller, nn included, is compiled into the SITL, so "not compiled" cannot be
+    # reached here; the parameter crate's own build tests it.)
+    vehicle.mav.param_set_send(1, 1, b"CTL_OUTER", 9.0, M.MAV_PARAM_TYPE_INT32)
     texts, values = collect(vehicle, 1.0, also=["PARAM_VALUE"])
     assert [p.param_value for p in values if p.param_id == "CTL_OUTER"] == [0.0]
-    assert "CTL_OUTER = 3: 'nn' is not compiled into this firmware" in texts, texts
+    assert any("CTL_OUTER" in t and "9" in t for t in texts), texts
+    # nn is compiled in: accepted and echoed, then back to geometric.
+    for value in (3.0, 0.0):
+        vehicle.mav.param_set_send(1, 1, b"CTL_OUTER", value, M.MAV_PARAM_TYPE_INT32)
+        echo = wait(vehicle, "PARAM_VALUE", cond=lambda p: p.param_id == "CTL_OUTER")
+        assert echo is not None and echo.param_value == value, echo
 
 
 def test_arming_is_acknowledged_and_shows_in_the_heartbeat(vehicle):
@@ -353,8 +360,16 @@ def test_a_controller_switch_in_flight_is_bumpless_and_a_missing_one_is_refused(
     assert spread < 0.05 and math.dist(after, centre) < 0.05
     assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 0, -1).result == M.MAV_RESULT_ACCEPTED
     assert wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 0) is not None
-    # The learned policy is not compiled into this build: refused, and said why.
-    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 3, -1).result == M.MAV_RESULT_DENIED
+    # The learned policy in the air: it holds the hover as well; then back to geometric.
+    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 3, -1).result == M.MAV_RESULT_ACCEPTED
+    assert wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 3) is not None
+    spread, after = position_spread(vehicle, 2.0)
+    print(f"nn hover: spread {spread * 100:.1f} cm, drift {math.dist(after, centre) * 100:.1f} cm")
+    assert spread < 0.05 and math.dist(after, centre) < 0.05
+    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 0, -1).result == M.MAV_RESULT_ACCEPTED
+    assert wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 0) is not None
+    # An outer loop the project does not know: refused, and said why.
+    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 7, -1).result == M.MAV_RESULT_DENIED
     assert any("compiled in" in t for t in collect_texts(vehicle, 1.0))
     vehicle.mav.param_request_read_send(1, 1, b"CTL_INNER", -1)
     assert wait(vehicle, "PARAM_VALUE", cond=lambda p: p.param_id == "CTL_INNER").param_value == 1.0
