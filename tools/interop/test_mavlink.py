@@ -355,19 +355,19 @@ def test_a_controller_switch_in_flight_is_bumpless_and_a_missing_one_is_refused(
     status = wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 1 and s.iterations >= 1)
     assert status is not None and math.isfinite(status.kkt) and math.isfinite(status.cost), status
     assert status.fallback == 0 and status.solve_time_us > 0, status
-    spread, after = position_spread(vehicle, 2.0)
-    print(f"MPCTC hover: spread {spread * 100:.1f} cm, drift {math.dist(after, centre) * 100:.1f} cm")
-    assert spread < 0.05 and math.dist(after, centre) < 0.05
-    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 0, -1).result == M.MAV_RESULT_ACCEPTED
-    assert wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 0) is not None
+
+    def holds_then_back_to_geometric(name):
+        spread, after = position_spread(vehicle, 2.0)
+        print(f"{name} hover: spread {spread * 100:.1f} cm, drift {math.dist(after, centre) * 100:.1f} cm")
+        assert spread < 0.05 and math.dist(after, centre) < 0.05
+        assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 0, -1).result == M.MAV_RESULT_ACCEPTED
+        assert wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 0) is not None
+
+    holds_then_back_to_geometric("MPCTC")
     # The learned policy in the air: it holds the hover as well; then back to geometric.
     assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 3, -1).result == M.MAV_RESULT_ACCEPTED
     assert wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 3) is not None
-    spread, after = position_spread(vehicle, 2.0)
-    print(f"nn hover: spread {spread * 100:.1f} cm, drift {math.dist(after, centre) * 100:.1f} cm")
-    assert spread < 0.05 and math.dist(after, centre) < 0.05
-    assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 0, -1).result == M.MAV_RESULT_ACCEPTED
-    assert wait(vehicle, "CYB_CONTROLLER_STATUS", 2, lambda s: s.outer == 0) is not None
+    holds_then_back_to_geometric("nn")
     # An outer loop the project does not know: refused, and said why.
     assert command(vehicle, M.MAV_CMD_CYB_SELECT_CONTROLLER, 7, -1).result == M.MAV_RESULT_DENIED
     assert any("compiled in" in t for t in collect_texts(vehicle, 1.0))

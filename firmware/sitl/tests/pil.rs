@@ -30,6 +30,18 @@ fn qemu_present() -> bool {
     Command::new(cyb_sitl::pil::qemu::QEMU).arg("--version").output().is_ok_and(|o| o.status.success())
 }
 
+/// True (and says so) when QEMU is missing, so the test that needs it passes without running.
+fn skip_without_qemu() -> bool {
+    let missing = !qemu_present();
+    if missing {
+        eprintln!(
+            "skipped: {} is not installed (apt-get install qemu-system-arm)",
+            cyb_sitl::pil::qemu::QEMU
+        );
+    }
+    missing
+}
+
 /// `cyb-sitl fly --json ARGS` of the slow circle, and its report.
 fn fly_circle(extra: &[&str]) -> serde_json::Value {
     let mission = root().join("missions/data/indoor_circle_slow.toml");
@@ -44,11 +56,7 @@ fn fly_circle(extra: &[&str]) -> serde_json::Value {
 
 #[test]
 fn the_firmware_in_qemu_flies_the_slow_circle_as_the_sitl_does() {
-    if !qemu_present() {
-        eprintln!(
-            "skipped: {} is not installed (apt-get install qemu-system-arm)",
-            cyb_sitl::pil::qemu::QEMU
-        );
+    if skip_without_qemu() {
         return;
     }
     let elf = build_firmware();
@@ -84,11 +92,7 @@ fn a_firmware_that_stops_answering_fails_naming_the_step_and_its_time() {
     use cyb_core::trajectory::{PiecewisePolynomial, PolySegment};
     use cyb_pil_protocol::Step;
     use cyb_sitl::flight_core::FlightCore;
-    if !qemu_present() {
-        eprintln!(
-            "skipped: {} is not installed (apt-get install qemu-system-arm)",
-            cyb_sitl::pil::qemu::QEMU
-        );
+    if skip_without_qemu() {
         return;
     }
     let elf = build_firmware();

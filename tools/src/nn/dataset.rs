@@ -2,7 +2,7 @@
 //! the label, one row per outer step.
 
 use cyb_core::control::outer::nn::Prior;
-use cyb_core::control::outer::nn::features::{FEATURES, OUTPUTS};
+use cyb_core::control::outer::nn::features::{self, FEATURES, OUTPUTS};
 use cyb_sitl::demonstrations::Demonstration;
 use std::io::Write;
 use std::path::Path;
@@ -43,9 +43,9 @@ pub fn write(path: &Path, demos: &[Demonstration], prior: Prior) -> Result<(), S
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// The distance from the reference of one step [m] (features 0..3 are `p_r − p`).
+/// The distance from the reference of one step [m], as the controller's envelope measures it.
 pub fn position_error_m(d: &Demonstration) -> f32 {
-    (d.features[0].powi(2) + d.features[1].powi(2) + d.features[2].powi(2)).sqrt()
+    features::position_error_m(&d.features)
 }
 
 /// The largest distance from the reference among `demos` [m].

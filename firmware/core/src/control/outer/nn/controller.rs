@@ -18,7 +18,7 @@
 //!
 //! [`PolicyHeader::max_position_error_m`]: super::PolicyHeader::max_position_error_m
 
-use super::features::features;
+use super::features::{features, position_error_m};
 use super::policy_file::{NnPolicy, Prior};
 use crate::control::outer::{GeometricController, GeometricGains};
 use crate::frames::Vec3;
@@ -83,9 +83,7 @@ impl OuterController for NnController {
             return Err(ControlFault::NonFiniteInput);
         }
         let x = features(state, reference, plan);
-        // Rows 0..3 are p_r(τ₀) − p.
-        let error_m = libm::sqrtf(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-        if error_m > self.policy.header.max_position_error_m {
+        if position_error_m(&x) > self.policy.header.max_position_error_m {
             return Err(ControlFault::OutOfEnvelope);
         }
         let mut y = self.policy.infer(&x);

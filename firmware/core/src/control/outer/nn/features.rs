@@ -42,6 +42,12 @@ pub const OUTPUTS: usize = 4;
 /// anything in this file changes what a row means.
 pub const FEATURE_SET: u16 = 1;
 
+/// The distance from the vehicle to the reference at the window's start [m]: the norm of rows
+/// 0..3 (`p_r(τ₀) − p`; the frame's rotation does not change it).
+pub fn position_error_m(x: &[f32; FEATURES]) -> f32 {
+    libm::sqrtf(x[0] * x[0] + x[1] * x[1] + x[2] * x[2])
+}
+
 /// The feature vector (module docs) of `state` against `plan` from the progress of `reference`.
 pub fn features(state: &VehicleState, reference: &Reference, plan: &dyn Trajectory) -> [f32; FEATURES] {
     let tau0 = reference.trajectory_time_s;
