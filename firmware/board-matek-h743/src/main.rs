@@ -45,7 +45,7 @@ mod firmware {
     use cyb_board_matek_h743::mailbox::SENSOR_FAULT;
     use cyb_board_matek_h743::mavlink_link::MavlinkLinks;
     use cyb_board_matek_h743::rc::switches::{SwitchMap, Switches};
-    use cyb_board_matek_h743::tasks::{flight, links, rc, slow_sensors, status_leds};
+    use cyb_board_matek_h743::tasks::{flight, links, outer, rc, slow_sensors, status_leds};
     use cyb_board_matek_h743::{clocks, halt};
     use cyb_core::vehicle::VehicleParams;
     use cyb_endpoint::{Endpoint, EndpointConfig, Vehicle};
@@ -212,6 +212,10 @@ mod firmware {
         let table = ParamTable::new(&params);
         let Ok(vehicle) = Vehicle::new(params, table) else { halt() };
         let vehicle = VEHICLE.init(vehicle);
+        // The MPC solves run in the outer task, which the flight task pre-empts.
+        vehicle.stack_mut().set_outer_offload(true);
+        static OUTER_SLOTS: StaticCell<outer::OuterSlots> = StaticCell::new();
+        let outer_slots: &'static outer::OuterSlots = OUTER_SLOTS.init_with(outer::OuterSlots::new);
         let endpoint_config = EndpointConfig::default();
         let links = MavlinkLinks::new(
             &endpoint_config,
@@ -224,6 +228,7 @@ mod firmware {
         let high: SendSpawner = EXECUTOR_HIGH.start(interrupt::UART5);
         let executor = EXECUTOR_LOW.init(Executor::new());
         executor.run(move |low: Spawner| {
+            spawn!(low, outer::outer_solver(outer_slots));
             spawn!(low, status_leds::status_leds(leds));
             spawn!(low, links::uart_rx(radio_rx));
             spawn!(low, links::uart_tx(radio_tx));
@@ -231,7 +236,7 @@ mod firmware {
             spawn!(low, links::usb_rx(usb_rx));
             spawn!(low, links::usb_tx(usb_tx));
             spawn!(low, rc::receiver(crsf_rx, switches));
-            let parts = Bringup { imu, data_ready, motors, vehicle, links, i2c1, i2c2 };
+            let parts = Bringup { imu, data_ready, motors, vehicle, links, outer_slots, i2c1, i2c2 };
             spawn!(low, start(low, high, parts));
         })
     }
@@ -243,6 +248,7 @@ mod firmware {
         motors: DshotOutput<'static, Irqs>,
         vehicle: &'static mut Vehicle,
         links: MavlinkLinks,
+        outer_slots: &'static outer::OuterSlots,
         i2c1: slow_sensors::Bus,
         i2c2: slow_sensors::Bus,
     }
@@ -252,7 +258,7 @@ mod firmware {
     /// on and the flight task unstarted: the motors never receive a frame, so the ESCs never arm.
     #[embassy_executor::task]
     async fn start(low: Spawner, high: SendSpawner, parts: Bringup) {
-        let Bringup { mut imu, data_ready, motors, vehicle, links, i2c1, i2c2 } = parts;
+        let Bringup { mut imu, data_ready, motors, vehicle, links, outer_slots, i2c1, i2c2 } = parts;
         let mut baro = Dps310::new(i2c2);
         let mut mag = Qmc5883l::new(i2c1, MAG_ALIGNMENT);
         let imu_ok = imu.init().await.is_ok();
@@ -264,6 +270,6 @@ mod firmware {
         }
         spawn!(low, slow_sensors::barometer(baro));
         spawn!(low, slow_sensors::compass(mag));
-        spawn!(high, flight::flight(imu, data_ready, motors, vehicle, links));
+        spawn!(high, flight::flight(imu, data_ready, motors, vehicle, links, outer_slots));
     }
 }

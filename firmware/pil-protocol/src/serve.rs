@@ -86,7 +86,7 @@ pub fn tracking_error_m(stack: &FlightStack) -> Option<f32> {
 
 /// The MPC outer loop's last solve, when an MPC flies.
 fn mpc_status(stack: &FlightStack) -> Option<MpcStatus> {
-    let c = match stack.outer() {
+    let c = match stack.outer()? {
         OuterVariant::Mpctc(c) | OuterVariant::Nmpc(c) => c,
         _ => return None,
     };

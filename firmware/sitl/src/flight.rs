@@ -5,6 +5,7 @@ use crate::flight_core::{FlightCore, SitlCore};
 use crate::flight_log::{LogHeader, LoggedFlight, SitlLog, params_flown, sitl_metadata};
 use crate::metrics::{Covariance15, ErrorStats, EstimationErrors, PlannedPath, StateSample, time_lag};
 use crate::odometry_faults::{Injected, OdometryFaultInjector, OdometryFaults};
+use crate::outer_task::OuterTask;
 use crate::pil::PilCore;
 use crate::report::{
     BatteryReport, EstimationSummary, EstimatorReport, FlightEvent, FlightReport, IndiReport,
@@ -85,6 +86,10 @@ pub struct FlightOptions {
     /// `--param` values, with the selection in `CTL_*`). `None`: the defaults with the selection.
     /// The stack flies [`FlightOptions::stack`] either way.
     pub params: Option<ParamTable>,
+    /// Hand the outer updates out to a task, as the board does ([`crate::outer_task`]), instead
+    /// of running them inside the tick. The solve delay is then the task's; the stack's own
+    /// emulation of it is off.
+    pub offload_outer: bool,
     /// Fly the stack on the emulated Cortex-M7, this firmware ELF (`cyb-pil-fw`) in QEMU
     /// ([`crate::pil`]), instead of in this process.
     pub pil: Option<PathBuf>,
@@ -116,6 +121,7 @@ impl Default for FlightOptions {
             record_demonstrations: false,
             demonstration_expert: None,
             nn_policy: None,
+            offload_outer: false,
             log: None,
             params: None,
             pil: None,
@@ -313,7 +319,17 @@ fn fly_from(
             if let Some(policy) = &options.nn_policy {
                 stack.set_nn_policy((**policy).clone()).map_err(FlightError::Policy)?;
             }
-            Box::new(SitlCore::new(Vehicle::from_stack(stack, params.clone(), options.stack)))
+            let vehicle = Vehicle::from_stack(stack, params.clone(), options.stack);
+            if options.offload_outer {
+                let delay_us = if options.stack.emulate_solve_delay {
+                    u64::from(options.stack.mpc.solve_delay_us)
+                } else {
+                    0
+                };
+                Box::new(SitlCore::with_outer_task(vehicle, OuterTask::new(delay_us)))
+            } else {
+                Box::new(SitlCore::new(vehicle))
+            }
         }
         Some(elf) => {
             check_pil(options, &vehicle, &params)?;
@@ -587,7 +603,7 @@ fn fly_from(
 
 /// The MPC outer loop's last problem, when an MPC flies.
 fn mpc_problem(stack: &FlightStack) -> Option<&MpcProblem> {
-    match stack.outer() {
+    match stack.outer()? {
         OuterVariant::Mpctc(c) | OuterVariant::Nmpc(c) => Some(c.problem()),
         _ => None,
     }
@@ -667,6 +683,11 @@ fn check_pil(
     }
     if options.record_demonstrations {
         return refuse("recording demonstrations reads the in-process stack; fly without --pil");
+    }
+    if options.offload_outer {
+        return refuse(
+            "the firmware runs the outer update inside its tick; --offload-outer is the in-process stack's",
+        );
     }
     if options.nn_policy.is_some() {
         return refuse(

@@ -5,7 +5,9 @@
 //! Both answer a physics step with the same function, [`cyb_pil_protocol::serve::step`], on their
 //! own stack, so the loop, the metrics and the report are one code path whichever core flies.
 
+use crate::outer_task::OuterTask;
 use cyb_core::scheduler::FlightStack;
+use cyb_core::time::TimeUs;
 use cyb_endpoint::Vehicle;
 use cyb_pil_protocol::serve;
 use cyb_pil_protocol::{Step, StepReply, Summary};
@@ -25,12 +27,21 @@ pub trait FlightCore {
 /// The stack in this process, inside the endpoint's [`Vehicle`] (whose telemetry the log reads).
 pub struct SitlCore {
     vehicle: Vehicle,
+    /// The board's outer-loop task, when the stack hands its updates out.
+    outer_task: Option<OuterTask>,
 }
 
 impl SitlCore {
     /// A core flying `vehicle`.
     pub fn new(vehicle: Vehicle) -> Self {
-        Self { vehicle }
+        Self { vehicle, outer_task: None }
+    }
+
+    /// A core flying `vehicle` with its outer updates handed out to `task`, as on the board
+    /// ([`crate::outer_task`]).
+    pub fn with_outer_task(mut vehicle: Vehicle, task: OuterTask) -> Self {
+        vehicle.stack_mut().set_outer_offload(true);
+        Self { vehicle, outer_task: Some(task) }
     }
 
     /// The stack.
@@ -42,7 +53,16 @@ impl SitlCore {
 impl FlightCore for SitlCore {
     fn step(&mut self, step: &Step) -> Result<StepReply, String> {
         // No parameter changes in flight, so `Vehicle::tick` would tick the stack exactly as this.
-        Ok(serve::step(self.vehicle.stack_mut(), step))
+        let stack = self.vehicle.stack_mut();
+        let now = TimeUs(step.time_us);
+        if let Some(task) = &mut self.outer_task {
+            task.before_tick(stack, now);
+        }
+        let reply = serve::step(stack, step);
+        if let Some(task) = &mut self.outer_task {
+            task.after_tick(stack, now);
+        }
+        Ok(reply)
     }
 
     fn summary(&mut self) -> Result<Summary, String> {

@@ -12,6 +12,7 @@ pub mod fly_flags;
 pub mod metrics;
 pub mod model_errors;
 pub mod odometry_faults;
+pub mod outer_task;
 pub mod param_flags;
 pub mod pil;
 pub mod rate_step;

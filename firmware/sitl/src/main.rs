@@ -110,6 +110,11 @@ struct FlyArgs {
     /// baked into the firmware. A file that fails its checks is refused, naming what failed.
     #[arg(long, value_name = "FILE.cybnn")]
     nn_policy: Option<PathBuf>,
+    /// Hand the outer updates (all but geometric's) out to a task, as the board does so that the
+    /// inner loop pre-empts the MPC, instead of running them inside the tick: the board's
+    /// scheduling path, solved in lockstep and given back after the solve time (docs/board.md).
+    #[arg(long)]
+    offload_outer: bool,
     /// Estimator (default: eskf).
     #[arg(long)]
     estimator: Option<String>,
@@ -278,7 +283,8 @@ fn run_run(args: RunArgs) -> Result<(), String> {
 }
 
 fn run_fly(args: FlyArgs) -> Result<(), String> {
-    let mut options = FlightOptions { seed: args.seed, ..FlightOptions::default() };
+    let mut options =
+        FlightOptions { seed: args.seed, offload_outer: args.offload_outer, ..FlightOptions::default() };
     let d = options.selection;
     options.selection = Selection {
         outer: pick(args.outer.as_deref(), selection::outer, d.outer)?,

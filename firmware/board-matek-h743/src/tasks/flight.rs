@@ -6,8 +6,9 @@
 //! allocation), sends the DShot frames and lets the endpoint send what is due.
 //!
 //! It runs on the interrupt executor at a higher priority than everything else, so the IO tasks
-//! never delay it. The outer loop runs inside the same tick (see `docs/board.md`, "Priorities":
-//! `FlightStack::tick` runs both loops and does not split).
+//! never delay it. The outer step's own update (the MPC solve) is handed out as a job to the
+//! [`outer`](super::outer) task in thread mode, which this task pre-empts; the command comes back
+//! before a later tick (`docs/board.md`, "Tasks and priorities").
 //!
 //! Without a data-ready pulse for [`IMU_TIMEOUT_MS`] the stack ticks anyway without a new sample,
 //! so its failsafes (a repeating IMU, a stale estimate) see the fault and act.
@@ -18,6 +19,7 @@ use crate::irqs::Irqs;
 use crate::mailbox::{ARMED, BARO, FAULTS, MAG, RC_EVENTS, RcEvent};
 use crate::mavlink_link::MavlinkLinks;
 use crate::rc::switches::SwitchAction;
+use crate::tasks::outer::OuterSlots;
 use core::sync::atomic::Ordering;
 use cyb_core::frames::Vec3;
 use cyb_core::scheduler::FlightStack;
@@ -70,6 +72,7 @@ pub async fn flight(
     mut motors: DshotOutput<'static, Irqs>,
     vehicle: &'static mut Vehicle,
     mut links: MavlinkLinks,
+    outer: &'static OuterSlots,
 ) {
     loop {
         let pulse =
@@ -100,7 +103,13 @@ pub async fn flight(
             apply_rc(stack, now, event);
         }
         links.receive(now, vehicle);
+        if let Some(solved) = outer.solved.try_take() {
+            vehicle.stack_mut().return_outer_job(solved, now);
+        }
         let (commands, _applied) = vehicle.tick(now);
+        if let Some(job) = vehicle.stack_mut().take_outer_job() {
+            outer.job.signal(job);
+        }
         motors.write(&commands).await;
         links.poll(now, vehicle);
         ARMED.store(commands.armed, Ordering::Relaxed);

@@ -64,6 +64,12 @@ pub struct StackCounters {
     pub saturated_allocations: u32,
     /// Ticks that found no fresh estimate while armed (each stops the motors).
     pub missing_estimate: u32,
+    /// Outer updates handed out as jobs (`FlightStack::take_outer_job`); the ones still out at the
+    /// next outer step are counted as overruns in [`StackCounters::outer_faults`].
+    pub outer_jobs: u32,
+    /// Returned jobs whose controller the stack no longer had (another outer loop was selected
+    /// while they were out).
+    pub outer_jobs_discarded: u32,
 }
 
 /// Adds one, saturating (counters never wrap or panic).

@@ -6,8 +6,8 @@ use crate::allocation::{AllocationError, WlsAllocation, WlsConfig};
 use crate::control::outer::{GeometricGains, MpcTuning};
 use crate::frames::Vec3;
 use crate::graph::{
-    Allocation, InnerInputs, InnerOutput, OuterDiagnostics, ReferenceSampling, Sampler, Trajectory,
-    UpdateOutcome,
+    Allocation, ControlFault, InnerInputs, InnerOutput, OuterDiagnostics, ReferenceSampling, Sampler,
+    Trajectory, UpdateOutcome,
 };
 use crate::sampling::{SpatialSampler, SpatialSamplerConfig, TimeSampler};
 use crate::supervisor::failsafe::{EventQueue, FailsafeMonitor};
@@ -165,6 +165,9 @@ enum AfterOnboard {
 }
 
 mod failsafes;
+mod outer_job;
+use outer_job::OuterSlot;
+pub use outer_job::{OuterJob, SolvedOuterJob};
 #[cfg(feature = "outer-nn")]
 mod nn_policy;
 #[cfg(feature = "outer-nn")]
@@ -175,7 +178,14 @@ pub struct FlightStack {
     vehicle: VehicleParams,
     config: StackConfig,
     estimator: EstimatorVariant,
-    outer: OuterVariant,
+    /// The outer controller, or what the stack keeps of it while it is out in a job.
+    outer: OuterSlot,
+    /// Outer updates are handed out as jobs ([`FlightStack::set_outer_offload`]).
+    offload: bool,
+    /// The state of an outer step whose update waits to be taken as a job.
+    job_due: Option<VehicleState>,
+    /// The last job's number (a returned job must carry the lent controller's).
+    job_ticket: u32,
     fallback: Option<OuterVariant>,
     inner: InnerVariant,
     allocation: WlsAllocation,
@@ -268,7 +278,10 @@ impl FlightStack {
             vehicle,
             config,
             estimator,
-            outer,
+            outer: OuterSlot::Here(outer),
+            offload: false,
+            job_due: None,
+            job_ticket: 0,
             fallback,
             inner,
             allocation,
@@ -361,14 +374,14 @@ impl FlightStack {
         self.failsafe.action = FailsafeAction::None;
         self.failsafe.descent = None;
         self.failsafe.outer_faults_in_row = 0;
-        self.outer.as_dyn_mut().reset();
+        self.outer.reset();
         if let Some(f) = self.fallback.as_mut() {
             f.as_dyn_mut().reset();
         }
         self.inner.as_dyn_mut().reset();
         self.allocation.reset();
         self.active = ActivePlan::None;
-        self.pending = None;
+        self.drop_pending();
         self.next_outer = now;
         self.next_inner = now;
         self.last_inner = None;
@@ -380,7 +393,7 @@ impl FlightStack {
     pub fn kill(&mut self, now: TimeUs) {
         self.supervisor.disarm(now);
         self.active = ActivePlan::None;
-        self.pending = None;
+        self.drop_pending();
         self.failsafe.descent = None;
     }
 
@@ -562,14 +575,19 @@ impl FlightStack {
         // Checked before anything changes, so a refusal leaves the flying controller untouched.
         config.mpc.solver_settings(&self.vehicle)?;
         self.inner.retune(&config.inner)?;
-        // Checked above, so this cannot fail.
-        let _ = self.outer.set_mpc_tuning(&config.mpc);
+        let tune_now = self.outer.tune_now_or_later();
+        if let Some(c) = self.outer.here_mut().filter(|_| tune_now) {
+            // Checked above, so this cannot fail.
+            let _ = c.set_mpc_tuning(&config.mpc);
+        }
         self.config.mpc = config.mpc;
         // Validated above, so this cannot fail.
         let _ = self.allocation.set_config(config.allocation);
         self.config.allocation = config.allocation;
         let gains = config.geometric_gains_for(self.inner.kind());
-        self.outer.set_geometric_gains(gains);
+        if let Some(c) = self.outer.here_mut() {
+            c.set_geometric_gains(gains);
+        }
         if let Some(f) = self.fallback.as_mut() {
             f.set_geometric_gains(gains);
         }
@@ -619,18 +637,22 @@ impl FlightStack {
         if let Some(v) = new_inner {
             self.inner = v;
         }
-        let was = self.outer.as_dyn().sampling();
+        let was = self.outer.sampling();
         match new_outer {
             Some(v) => {
-                self.outer = v;
+                self.outer = OuterSlot::Here(v);
                 self.outer_period = self.config.outer_period_for(outer);
-                self.pending = None;
+                self.drop_pending();
             }
             // Selecting the flying controller again restarts it: an MPC that gave up flies again.
-            None => self.outer.as_dyn_mut().reset(),
+            None => self.outer.reset(),
         }
         self.keep_progress(was);
-        self.outer.set_geometric_gains(gains);
+        if self.outer.tune_now_or_later()
+            && let Some(c) = self.outer.here_mut()
+        {
+            c.set_geometric_gains(gains);
+        }
         if let Some(f) = self.fallback.as_mut() {
             f.set_geometric_gains(gains);
         }
@@ -761,12 +783,12 @@ impl FlightStack {
         let Some(traj) = plan_of(self.active, &self.onboard, &self.loaded) else {
             // Idle on the ground: the rotors idle until a takeoff or a trajectory.
             self.thrust_rates = ThrustRates { time: now, ..ThrustRates::default() };
-            self.pending = None;
+            self.drop_pending();
             return;
         };
         let duration_s = traj.duration_s();
         let spatial =
-            self.active == ActivePlan::Loaded && self.outer.as_dyn().sampling() == ReferenceSampling::Spatial;
+            self.active == ActivePlan::Loaded && self.outer.sampling() == ReferenceSampling::Spatial;
         self.reference = if spatial {
             self.spatial.sample(traj, now, state)
         } else {
@@ -796,14 +818,37 @@ impl FlightStack {
             let _ = self.begin_onboard(now, FlightMode::Hold, plans::hold(&end), AfterOnboard::Stay);
         }
 
+        if plan_of(self.active, &self.onboard, &self.loaded).is_none() {
+            return;
+        }
+        self.outer_update(now, state);
+        // Touched down at the end of the plan: the floor carries the weight, and flying on would only
+        // slide and rock the vehicle on its feet, so the rotors go to idle until the supervisor
+        // confirms the landing.
+        if done && on_ground && height <= self.config.supervisor.spool_down_height_m {
+            bump(&mut self.counters.spool_down_ticks);
+            self.thrust_rates = ThrustRates { time: now, ..ThrustRates::default() };
+            // A command still waiting for its solve time must not end the spool-down.
+            self.drop_pending();
+        }
+    }
+
+    /// The outer controller's update at `now`: here, or handed out as a job (`outer_job.rs`).
+    fn outer_update(&mut self, now: TimeUs, state: &VehicleState) {
+        let offload = self.offloads();
+        let (OuterSlot::Here(outer), false) = (&mut self.outer, offload) else {
+            self.offload_update(now, state);
+            return;
+        };
         let Some(plan) = plan_of(self.active, &self.onboard, &self.loaded) else {
             return;
         };
-        let outcome = self.outer.as_dyn_mut().update(state, &self.reference, plan);
+        let kind = outer.kind();
+        let outcome = outer.as_dyn_mut().update(state, &self.reference, plan);
         self.failsafe.note_outer_step(outcome.is_err());
         match outcome {
             Ok(cmd) => {
-                let delay = match self.outer.kind() {
+                let delay = match kind {
                     OuterKind::Mpctc | OuterKind::Nmpc if self.config.emulate_solve_delay => {
                         self.config.mpc.solve_delay_us
                     }
@@ -820,24 +865,32 @@ impl FlightStack {
                 }
             }
             Err(fault) => {
-                bump(&mut self.counters.outer_faults[fault_index(fault)]);
-                bump(&mut self.counters.outer_fallbacks);
-                self.pending = None;
-                let reference = &self.reference;
-                let fb =
-                    self.fallback.as_mut().and_then(|f| f.as_dyn_mut().update(state, reference, plan).ok());
-                self.thrust_rates = fb.unwrap_or_else(|| level_hover(&self.vehicle, state, now));
+                self.drop_pending();
+                self.fly_fallback(now, state, fault);
             }
         }
-        // Touched down at the end of the plan: the floor carries the weight, and flying on would only
-        // slide and rock the vehicle on its feet, so the rotors go to idle until the supervisor
-        // confirms the landing.
-        if done && on_ground && height <= self.config.supervisor.spool_down_height_m {
-            bump(&mut self.counters.spool_down_ticks);
-            self.thrust_rates = ThrustRates { time: now, ..ThrustRates::default() };
-            // A command still waiting for its solve time must not end the spool-down.
-            self.pending = None;
-        }
+    }
+
+    /// A failed outer step: counted, and flown by the geometric fallback, or, when that fails
+    /// too, by the levelling hover command.
+    fn fly_fallback(&mut self, now: TimeUs, state: &VehicleState, fault: ControlFault) {
+        bump(&mut self.counters.outer_faults[fault_index(fault)]);
+        bump(&mut self.counters.outer_fallbacks);
+        let plan = plan_of(self.active, &self.onboard, &self.loaded);
+        let reference = &self.reference;
+        let fb = match (self.fallback.as_mut(), plan) {
+            (Some(f), Some(plan)) => f.as_dyn_mut().update(state, reference, plan).ok(),
+            _ => None,
+        };
+        self.thrust_rates = fb.unwrap_or_else(|| level_hover(&self.vehicle, state, now));
+    }
+
+    /// Drops every outer command still on its way: the one waiting for its emulated solve time,
+    /// the job due to be taken, and the command of the job out.
+    fn drop_pending(&mut self) {
+        self.pending = None;
+        self.job_due = None;
+        self.outer.unwant();
     }
 
     fn run_inner(&mut self, now: TimeUs, state: &VehicleState) {
@@ -881,7 +934,7 @@ impl FlightStack {
     fn keep_progress(&mut self, was: ReferenceSampling) {
         let now = self.reference.time;
         let progress = self.reference.trajectory_time_s;
-        match (was, self.outer.as_dyn().sampling()) {
+        match (was, self.outer.sampling()) {
             (ReferenceSampling::Time, ReferenceSampling::Spatial) => {
                 self.spatial.resume(self.sampler.start(), progress)
             }
@@ -895,11 +948,11 @@ impl FlightStack {
 
     /// The outer loop's solver figures, for loops with a solver.
     pub fn outer_diagnostics(&self) -> Option<OuterDiagnostics> {
-        self.outer.as_dyn().diagnostics()
+        self.outer.diagnostics()
     }
-    /// The outer loop in use.
-    pub fn outer(&self) -> &OuterVariant {
-        &self.outer
+    /// The outer loop in use; `None` while it is out in a job ([`FlightStack::take_outer_job`]).
+    pub fn outer(&self) -> Option<&OuterVariant> {
+        self.outer.here()
     }
 
     /// The current flight mode.

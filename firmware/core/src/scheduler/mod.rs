@@ -13,5 +13,6 @@ pub use counters::{OutcomeCounts, StackCounters};
 #[cfg(feature = "outer-nn")]
 pub use flight_stack::PolicyRefused;
 pub use flight_stack::{
-    ActivePlan, FAILSAFE_HISTORY, FlightStack, LoadRefused, Selection, StackConfig, StackError,
+    ActivePlan, FAILSAFE_HISTORY, FlightStack, LoadRefused, OuterJob, Selection, SolvedOuterJob, StackConfig,
+    StackError,
 };

@@ -199,7 +199,7 @@ impl FlightStack {
             self.failsafe.descent = Some((now, None));
         }
         self.active = ActivePlan::None;
-        self.pending = None;
+        self.drop_pending();
         self.supervisor.enter(FlightMode::Land, now);
     }
 

@@ -2,6 +2,7 @@
 //! `--nn-policy`, the training tool's evaluation flights), without rebuilding the firmware.
 
 use super::FlightStack;
+use super::outer_job::OuterSlot;
 use crate::control::outer::nn::NnPolicy;
 use crate::variants::OuterVariant;
 
@@ -12,6 +13,9 @@ pub enum PolicyRefused {
     NotSelected,
     /// The vehicle is armed: a policy changes only on the ground.
     Armed,
+    /// The outer controller is out in a job (`FlightStack::take_outer_job`): try again once it
+    /// is back.
+    Busy,
 }
 
 impl core::fmt::Display for PolicyRefused {
@@ -19,6 +23,7 @@ impl core::fmt::Display for PolicyRefused {
         f.write_str(match self {
             PolicyRefused::NotSelected => "the outer loop is not nn: select nn first",
             PolicyRefused::Armed => "the vehicle is armed: a policy changes only on the ground",
+            PolicyRefused::Busy => "the outer controller is out solving: try again once it is back",
         })
     }
 }
@@ -30,11 +35,12 @@ impl FlightStack {
         if self.supervisor.mode().is_armed() {
             return Err(PolicyRefused::Armed);
         }
-        match self.outer {
-            OuterVariant::Nn(ref mut c) => {
+        match &mut self.outer {
+            OuterSlot::Here(OuterVariant::Nn(c)) => {
                 c.set_policy(policy);
                 Ok(())
             }
+            OuterSlot::Lent(_) => Err(PolicyRefused::Busy),
             #[allow(unreachable_patterns)] // a build with no other outer loop
             _ => Err(PolicyRefused::NotSelected),
         }
