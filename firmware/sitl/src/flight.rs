@@ -553,8 +553,12 @@ fn fly_from(
             outliers_injected: faults.outliers,
         },
         seed: options.seed,
-        // Auto-disarm happens only after the plan (mission and landing) has ended on the ground.
-        completed: crash.is_none() && summary.completed_flights > 0,
+        // The stack auto-disarms on the ground at the end of the plan (mission and landing), and
+        // also after a failsafe's landing: one that acted (hold, land, descend, disarm) cut the
+        // mission short.
+        completed: crash.is_none()
+            && summary.completed_flights > 0
+            && summary.failsafes.iter().all(|f| f.action == 0),
         crashed: crash.is_some(),
         crash_reason: crash.map(|c| c.to_string()),
         duration_s: mission_window.1 - mission_window.0,

@@ -179,7 +179,8 @@ pub struct FlightReport {
     pub estimator: EstimatorReport,
     /// Master seed.
     pub seed: u64,
-    /// Took off, flew the whole mission, landed and disarmed, without a crash.
+    /// Took off, flew the whole mission, landed and disarmed, without a crash and without a
+    /// failsafe taking over.
     pub completed: bool,
     /// The simulator reported a crash.
     pub crashed: bool,

@@ -38,6 +38,7 @@ fn solves_longer_than_the_period_land_the_vehicle_on_geometric() {
 
     let offloaded = fly_circle(&[&slow[..], &["--offload-outer"]].concat());
     assert_eq!(offloaded["crashed"], false, "{offloaded}");
+    assert_eq!(offloaded["completed"], false, "the failsafe cut the mission short: {offloaded}");
     assert_eq!(offloaded["final_mode"], "disarmed", "{offloaded}");
     let failsafes = offloaded["failsafes"].to_string();
     assert!(failsafes.contains("outer loop failed 25 steps in a row: landing"), "{failsafes}");
