@@ -14,6 +14,7 @@ mod transaction_tests;
 
 use crate::modes;
 use crate::services::command_cache::CommandCache;
+use crate::services::external_pose::{self, PoseRefusal};
 use crate::services::param_transaction::ParamTransaction;
 use crate::services::params::{ParamList, value_of};
 use crate::services::signing::{Signing, SigningPolicy};
@@ -111,6 +112,10 @@ pub struct EndpointCounters {
     /// Frames refused by signing (unsigned changes, bad signatures, replays; details in
     /// [`Signing::counters`]).
     pub refused_unauthenticated: u32,
+    /// External position fixes (ODOMETRY, ATT_POS_MOCAP) handed to the estimator.
+    pub external_fixes: u32,
+    /// External position fixes refused (`services::external_pose`).
+    pub external_fixes_refused: u32,
 }
 
 /// The vehicle's MAVLink endpoint (module docs).
@@ -127,6 +132,8 @@ pub struct Endpoint {
     last_fallbacks: u32,
     last_outer_faults: [u32; 5],
     last_fallback_at: Option<TimeUs>,
+    /// Why the last external fix was refused, while they keep being refused (said once).
+    pose_refusal: Option<PoseRefusal>,
     fallback: CybFallbackReason,
     last_selection: Option<(OuterKind, InnerKind)>,
     pending: heapless::Deque<u32, 8>,
@@ -152,6 +159,7 @@ impl Endpoint {
             last_fallbacks: 0,
             last_outer_faults: [0; 5],
             last_fallback_at: None,
+            pose_refusal: None,
             fallback: CybFallbackReason::CYB_FALLBACK_REASON_NONE,
             last_selection: None,
             pending: heapless::Deque::new(),
@@ -303,6 +311,8 @@ impl Endpoint {
                 mission_type: m.mission_type,
                 opaque_id: 0,
             })),
+            MavMessage::ODOMETRY(m) => self.external_fix(external_pose::from_odometry(m, now), v),
+            MavMessage::ATT_POS_MOCAP(m) => self.external_fix(external_pose::from_att_pos_mocap(m, now), v),
             // TIMESYNC: a request (tc1 = 0) is answered with our clock [ns] and its own timestamp,
             // so the sender can estimate the offset and the round trip.
             MavMessage::TIMESYNC(m) if m.tc1 == 0 => out(&MavMessage::TIMESYNC(TIMESYNC_DATA {
@@ -339,6 +349,26 @@ impl Endpoint {
                 ..Default::default()
             })),
             _ => {}
+        }
+    }
+
+    /// An external position fix: to the estimator, or refused, counted, and said once while the
+    /// same reason repeats (a MoCap stream of the wrong frame would otherwise say it 100 times a
+    /// second).
+    fn external_fix(&mut self, fix: Result<cyb_core::types::Odometry, PoseRefusal>, v: &mut Vehicle) {
+        match fix {
+            Ok(fix) => {
+                self.counters.external_fixes = self.counters.external_fixes.saturating_add(1);
+                self.pose_refusal = None;
+                v.stack_mut().on_odometry(&fix);
+            }
+            Err(why) => {
+                self.counters.external_fixes_refused = self.counters.external_fixes_refused.saturating_add(1);
+                if self.pose_refusal != Some(why) {
+                    self.pose_refusal = Some(why);
+                    self.say(MavSeverity::MAV_SEVERITY_WARNING, format_args!("external pose refused: {why}"));
+                }
+            }
         }
     }
 

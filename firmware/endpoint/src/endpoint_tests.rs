@@ -513,3 +513,76 @@ fn the_battery_is_reported_while_its_samples_are_fresh() {
     let last = sys.last().unwrap();
     assert_eq!((last.voltage_battery, last.battery_remaining), (u16::MAX, -1));
 }
+
+/// An ODOMETRY fix of the vehicle at (north 1, east 2, down -0.5) m, facing north, from a MoCap
+/// system, stamped "on arrival".
+fn mocap_odometry(estimator_type: MavEstimatorType) -> MavMessage {
+    let mut pose_covariance = [0.0; 21];
+    pose_covariance[0] = f32::NAN;
+    MavMessage::ODOMETRY(ODOMETRY_DATA {
+        time_usec: 0,
+        x: 1.0,
+        y: 2.0,
+        z: -0.5,
+        q: [1.0, 0.0, 0.0, 0.0],
+        pose_covariance,
+        frame_id: MavFrame::MAV_FRAME_LOCAL_NED,
+        child_frame_id: MavFrame::MAV_FRAME_BODY_FRD,
+        estimator_type,
+        ..ODOMETRY_DATA::default()
+    })
+}
+
+/// On a board nothing but MAVLink brings a position: MoCap fixes sent as ODOMETRY at 100 Hz
+/// initialise the ESKF and hold its estimate at the fix, converted to the ENU world; the
+/// vehicle's own telemetry type is refused, and said once for a stream of them.
+#[test]
+fn mocap_over_odometry_is_fused_by_the_eskf_in_the_enu_world() {
+    let vehicle = VehicleParams::reference();
+    let table = ParamTable::new(&vehicle);
+    let mut e = Endpoint::new(EndpointConfig::default());
+    let mut v = Vehicle::new(vehicle, table).unwrap();
+    assert_eq!(v.stack().selection().estimator, EstimatorKind::Eskf);
+    let mut sent = Vec::new();
+    for k in 1..=2000u64 {
+        let now = TimeUs(k * 1000);
+        v.stack_mut().on_imu(&cyb_core::types::ImuSample {
+            time: now,
+            gyro_radps: Vec3::zeros(),
+            accel_mps2: Vec3::new(0.0, 0.0, cyb_core::vehicle::GRAVITY_MPS2),
+        });
+        if k % 10 == 0 {
+            let m = mocap_odometry(MavEstimatorType::MAV_ESTIMATOR_TYPE_MOCAP);
+            e.handle(now, &GCS, &m, &mut v, &mut |o| sent.push(o.clone()));
+        }
+        v.tick(now);
+    }
+    assert_eq!(e.counters().external_fixes, 200);
+    let s = v.stack().state().expect("an estimate");
+    let err_m = (s.position_m - Vec3::new(2.0, 1.0, 0.5)).norm();
+    assert!(err_m < 0.01, "{err_m} m from the fix: {:?}", s.position_m);
+    assert!((s.attitude.yaw_rad() - core::f32::consts::FRAC_PI_2).abs() < 0.02, "{}", s.attitude.yaw_rad());
+    // The first fixes arrive while the ESKF still levels itself on the IMU.
+    let o = v.stack().counters().odometry;
+    assert!(o.applied >= 150 && o.applied + o.not_initialised == 200, "{o:?}");
+
+    let now = TimeUs(2_001_000);
+    for _ in 0..3 {
+        let m = mocap_odometry(MavEstimatorType::MAV_ESTIMATOR_TYPE_NAIVE);
+        e.handle(now, &GCS, &m, &mut v, &mut |o| sent.push(o.clone()));
+    }
+    for ms in 0..100 {
+        e.poll(now + cyb_core::time::DurationUs(ms * 1000), &mut v, &mut |o| sent.push(o.clone()));
+    }
+    assert_eq!(e.counters().external_fixes_refused, 3);
+    // Long texts go out in chunks of 50 bytes: joined, the reason is said once.
+    let said: String = sent
+        .iter()
+        .filter_map(|m| match m {
+            MavMessage::STATUSTEXT(t) => t.text.to_str().ok().map(String::from),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(said.matches("external pose refused").count(), 1, "{said}");
+    assert!(said.contains("estimator_type must be MOCAP, VISION or VIO"), "{said}");
+}

@@ -50,8 +50,10 @@ struct RunArgs {
     /// Master seed of every noise source.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Position source of the estimator.
-    #[arg(long, value_parser = ["mocap", "gnss"], default_value = "mocap")]
+    /// Position source of the estimator: the simulated MoCap or GNSS, or `mavlink`: no simulated
+    /// position sensor, the fixes come over MAVLink (ODOMETRY or ATT_POS_MOCAP from a MoCap
+    /// bridge), as on a real board (docs/protocol.md).
+    #[arg(long, value_parser = ["mocap", "gnss", "mavlink"], default_value = "mocap")]
     position_source: String,
     /// Estimator (default: the parameter CTL_ESTIMATOR, eskf). It sets that parameter, so with
     /// --param-file the choice is saved with the rest.
@@ -260,6 +262,7 @@ fn run_run(args: RunArgs) -> Result<(), String> {
     options.system_id = args.system_id;
     options.position_source =
         if args.position_source == "gnss" { PositionSource::Gnss } else { PositionSource::MoCap };
+    options.external_position = args.position_source == "mavlink";
     if let Some(name) = args.estimator.as_deref() {
         options.estimator = Some(selection::estimator(name).map_err(|e| e.to_string())?);
     }

@@ -1,6 +1,7 @@
 //! One state machine per microservice.
 
 pub mod command_cache;
+pub mod external_pose;
 pub mod param_transaction;
 pub mod params;
 pub mod signing;

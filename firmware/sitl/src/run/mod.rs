@@ -50,6 +50,9 @@ pub struct RunOptions {
     pub seed: u64,
     /// Position source of the estimator.
     pub position_source: PositionSource,
+    /// The simulated position source is not fed to the stack: position fixes come over MAVLink
+    /// only (ODOMETRY, ATT_POS_MOCAP), as on a board.
+    pub external_position: bool,
     /// Estimator (reboot-time choice, like the parameter `CTL_ESTIMATOR`).
     pub estimator: Option<EstimatorKind>,
     /// Our MAVLink system id.
@@ -84,6 +87,7 @@ impl Default for RunOptions {
             serial_pty: false,
             seed: 1,
             position_source: PositionSource::MoCap,
+            external_position: false,
             estimator: None,
             system_id: 1,
             duration_s: None,
@@ -229,7 +233,12 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
                     endpoint.say(MavSeverity::MAV_SEVERITY_ERROR, format_args!("{e}"));
                 }
             }
-            feed.feed(&mut sim, vehicle.stack_mut(), |stack, fix| stack.on_odometry(fix));
+            let simulated_fixes = !options.external_position;
+            feed.feed(&mut sim, vehicle.stack_mut(), |stack, fix| {
+                if simulated_fixes {
+                    stack.on_odometry(fix)
+                }
+            });
             if uses_truth {
                 let truth = sim.truth();
                 feed_truth(&sim, vehicle.stack_mut(), &truth);
