@@ -37,6 +37,7 @@ mod firmware {
     use cortex_m_rt::entry;
     use cyb_board_matek_h743::alignment::Alignment;
     use cyb_board_matek_h743::baro::dps310::Dps310;
+    use cyb_board_matek_h743::dshot::input::ErpmInput;
     use cyb_board_matek_h743::dshot::output::DshotOutput;
     use cyb_board_matek_h743::imu::icm42688::Icm42688;
     use cyb_board_matek_h743::irqs::Irqs;
@@ -125,7 +126,8 @@ mod firmware {
             rate,
             mode,
         );
-        let motors = DshotOutput::new(tim3, tim5, p.DMA1_CH0, p.DMA1_CH1, Irqs);
+        let erpm = ErpmInput::new(p.TIM6, p.TIM7, p.DMA2_CH0, p.DMA2_CH1);
+        let motors = DshotOutput::new(tim3, tim5, p.DMA1_CH0, p.DMA1_CH1, erpm, Irqs);
 
         // The barometer (I2C2) and the compass (I2C1).
         let mut i2c_config = i2c::Config::default();

@@ -10,11 +10,14 @@
 //! the bit, which is DShot's inverted (bidirectional) form; the frames carry the inverted CRC
 //! ([`Polarity::Inverted`]), so the ESCs answer with eRPM.
 //!
-//! Not done on the target yet: reading that answer (switching the pad to input capture with DMA
-//! after the frame and feeding the edge times to [`super::erpm::raw_from_edges`]). Until then the
-//! stack gets no rotor feedback from the board (`docs/board.md`, "What is not done").
+//! After every frame [`DshotOutput::write`] listens for those answers ([`super::input`]: the pads
+//! become inputs, their ports are sampled, the pads go back to the timers) and keeps the speeds
+//! for [`DshotOutput::feed_rotor_feedback`] and the counts for [`DshotOutput::reply_counters`].
 
 use crate::dshot::frame::{self, Polarity};
+use crate::dshot::input::{CaptureIrqs, ErpmInput};
+use crate::dshot::reply_counters::ReplyCounters;
+use cyb_core::scheduler::FlightStack;
 use cyb_core::types::RotorCommands;
 use embassy_stm32::Peri;
 use embassy_stm32::peripherals::{DMA1_CH0, DMA1_CH1, TIM3, TIM5};
@@ -24,7 +27,7 @@ use embassy_stm32::timer::low_level::{CountingMode, OutputPolarity};
 use embassy_stm32::timer::simple_pwm::SimplePwm;
 
 /// The motors driven (pads S1 … S4).
-pub const MOTORS: usize = 4;
+pub use crate::dshot::capture::MOTORS;
 
 /// The two timers, their DMA streams and the interrupt bindings of those streams.
 pub struct DshotOutput<'d, I> {
@@ -34,6 +37,7 @@ pub struct DshotOutput<'d, I> {
     dma5: Peri<'d, DMA1_CH1>,
     irqs: I,
     period_ticks: u16,
+    input: ErpmInput<'d>,
 }
 
 impl<'d, I> DshotOutput<'d, I>
@@ -44,15 +48,17 @@ where
         > + embassy_stm32::interrupt::typelevel::Binding<
             embassy_stm32::interrupt::typelevel::DMA1_STREAM1,
             embassy_stm32::dma::InterruptHandler<DMA1_CH1>,
-        > + Copy,
+        > + CaptureIrqs
+        + Copy,
 {
     /// The outputs on the timers (their pins already given as PWM pins), at DShot600's bit rate,
-    /// channels active low, lines resting high.
+    /// channels active low, lines resting high; `input` listens for the replies.
     pub fn new(
         mut tim3: SimplePwm<'d, TIM3>,
         mut tim5: SimplePwm<'d, TIM5>,
         dma3: Peri<'d, DMA1_CH0>,
         dma5: Peri<'d, DMA1_CH1>,
+        input: ErpmInput<'d>,
         irqs: I,
     ) -> Self {
         let rate = Hertz(frame::DSHOT600_BIT_RATE_HZ);
@@ -72,14 +78,15 @@ where
         }
         // Both timers count at the same clock, so one period serves both.
         let period_ticks = u16::try_from(tim3.max_duty_cycle()).unwrap_or(u16::MAX);
-        Self { tim3, tim5, dma3, dma5, irqs, period_ticks }
+        Self { tim3, tim5, dma3, dma5, irqs, period_ticks, input }
     }
 
     /// The up-counting timer mode the outputs need (for [`SimplePwm::new`]).
     pub const COUNTING_MODE: CountingMode = CountingMode::EdgeAlignedUp;
 
-    /// Sends one frame to each motor: `commands`' throttles when armed, motor stop otherwise.
-    /// Returns when both bursts are out.
+    /// Sends one frame to each motor: `commands`' throttles when armed, motor stop otherwise,
+    /// then samples the replies. Returns when both bursts are out and the replies' window is
+    /// over (about 30 + 76 µs; at most 30 + [`super::input::CAPTURE_TIMEOUT_US`]).
     pub async fn write(&mut self, commands: &RotorCommands) {
         let mut values = [frame::MOTOR_STOP; MOTORS];
         for (v, t) in values.iter_mut().zip(commands.throttle.iter()) {
@@ -114,5 +121,20 @@ where
             &burst5,
         );
         embassy_futures::join::join(a, b).await;
+        self.input.capture(self.irqs).await;
+    }
+
+    /// Hands `stack` the rotor speeds of the last frame's replies, when every motor replied
+    /// (otherwise nothing: the stack's rotor-speed source goes on with its model once the last
+    /// feedback is stale).
+    pub fn feed_rotor_feedback(&mut self, stack: &mut FlightStack) {
+        if let Some(feedback) = self.input.take_feedback() {
+            stack.on_rotor_feedback(&feedback);
+        }
+    }
+
+    /// The per-motor counts of good, corrupt and missing replies so far.
+    pub fn reply_counters(&self) -> &ReplyCounters {
+        self.input.counters()
     }
 }

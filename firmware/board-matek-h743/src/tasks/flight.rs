@@ -102,6 +102,7 @@ pub async fn flight(
         links.receive(now, vehicle);
         let (commands, _applied) = vehicle.tick(now);
         motors.write(&commands).await;
+        motors.feed_rotor_feedback(vehicle.stack_mut());
         links.poll(now, vehicle);
         ARMED.store(commands.armed, Ordering::Relaxed);
     }
