@@ -22,7 +22,7 @@
 //! corrupt reply is counted ([`ReplyCounters`]), never an error.
 
 use crate::dshot::capture::{self, CapturePlan, MOTOR_PINS, MOTOR_POLE_PAIRS, MOTORS, Port, Reply, SAMPLES};
-use crate::dshot::reply_counters::ReplyCounters;
+use crate::dshot::reply_counters::{PublishedReplyCounters, ReplyCounters};
 use cyb_core::time::TimeUs;
 use cyb_core::types::{MAX_ROTORS, RotorFeedback};
 use embassy_stm32::Peri;
@@ -39,6 +39,9 @@ use static_cell::StaticCell;
 /// How long a capture may take before its streams are stopped [µs]: twice the window, so only a
 /// pacing timer that does not run (or a starved DMA) reaches it.
 pub const CAPTURE_TIMEOUT_US: u64 = 2 * capture::WINDOW_US as u64;
+
+/// The receiver's counts, published after every capture (for a debugger, or any task).
+pub static REPLY_COUNTERS: PublishedReplyCounters = PublishedReplyCounters::new();
 
 /// The bindings of the two DMA2 streams' interrupts.
 pub trait CaptureIrqs:
@@ -122,6 +125,7 @@ impl<'d> ErpmInput<'d> {
     pub async fn capture(&mut self, irqs: impl CaptureIrqs) {
         let (Ok(plan), Some(buffers)) = (self.plan, self.buffers.as_deref_mut()) else {
             self.counters.record(&[Reply::Missing; MOTORS]);
+            REPLY_COUNTERS.publish(&self.counters);
             return;
         };
         let [port_a, port_b] = buffers;
@@ -168,6 +172,7 @@ impl<'d> ErpmInput<'d> {
             &plan,
         );
         self.counters.record(&replies);
+        REPLY_COUNTERS.publish(&self.counters);
         self.feedback = capture::rotor_speeds_radps(&replies, MOTOR_POLE_PAIRS).map(|w| {
             let mut speed_radps = [0.0; MAX_ROTORS];
             speed_radps[..MOTORS].copy_from_slice(&w);

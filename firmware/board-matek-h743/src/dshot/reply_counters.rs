@@ -2,9 +2,12 @@
 //! came, and how many captures ran out of time.
 //!
 //! The flight task keeps one [`ReplyCounters`] (in the DShot output) and adds every frame's
-//! replies to it. The counts saturate at `u32::MAX` (at 1 kHz, 49 days) instead of wrapping.
+//! replies to it, then copies it into a [`PublishedReplyCounters`] static that other tasks and a
+//! debugger can read without reaching into the flight task. The counts saturate at `u32::MAX`
+//! (at 1 kHz, 49 days) instead of wrapping.
 
 use super::capture::{MOTORS, Reply};
+use core::sync::atomic::{AtomicU32, Ordering};
 
 /// The counts (module docs), indexed by motor (S1 … S4).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -47,6 +50,55 @@ impl ReplyCounters {
     }
 }
 
+/// A copy of [`ReplyCounters`] in atomics, for a `static` (module docs). Each count is read and
+/// written whole; a reader between two publications may see some motors' counts one frame apart.
+#[derive(Debug)]
+pub struct PublishedReplyCounters {
+    good: [AtomicU32; MOTORS],
+    corrupt: [AtomicU32; MOTORS],
+    missing: [AtomicU32; MOTORS],
+    timeouts: AtomicU32,
+}
+
+impl PublishedReplyCounters {
+    /// All zero.
+    pub const fn new() -> Self {
+        Self {
+            good: [const { AtomicU32::new(0) }; MOTORS],
+            corrupt: [const { AtomicU32::new(0) }; MOTORS],
+            missing: [const { AtomicU32::new(0) }; MOTORS],
+            timeouts: AtomicU32::new(0),
+        }
+    }
+
+    /// Replaces the copy with `counters`.
+    pub fn publish(&self, counters: &ReplyCounters) {
+        for m in 0..MOTORS {
+            self.good[m].store(counters.good[m], Ordering::Relaxed);
+            self.corrupt[m].store(counters.corrupt[m], Ordering::Relaxed);
+            self.missing[m].store(counters.missing[m], Ordering::Relaxed);
+        }
+        self.timeouts.store(counters.timeouts, Ordering::Relaxed);
+    }
+
+    /// The last published counts.
+    pub fn snapshot(&self) -> ReplyCounters {
+        let load = |a: &[AtomicU32; MOTORS]| core::array::from_fn(|m| a[m].load(Ordering::Relaxed));
+        ReplyCounters {
+            good: load(&self.good),
+            corrupt: load(&self.corrupt),
+            missing: load(&self.missing),
+            timeouts: self.timeouts.load(Ordering::Relaxed),
+        }
+    }
+}
+
+impl Default for PublishedReplyCounters {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -70,6 +122,20 @@ mod tests {
         assert_eq!(c.timeouts, 0);
         assert!((0..MOTORS).all(|m| c.frames(m) == 3));
         assert_eq!(c.frames(MOTORS), 0);
+    }
+
+    #[test]
+    fn the_published_copy_reads_back_what_was_published() {
+        let shared = PublishedReplyCounters::new();
+        assert_eq!(shared.snapshot(), ReplyCounters::default());
+        let c = ReplyCounters {
+            good: [1, 2, 3, 4],
+            corrupt: [5, 6, 7, 8],
+            missing: [9, 10, 11, 12],
+            timeouts: 13,
+        };
+        shared.publish(&c);
+        assert_eq!(shared.snapshot(), c);
     }
 
     #[test]
