@@ -3,7 +3,8 @@
 //! On each data-ready pulse of the ICM-42688-P (1 kHz) it reads the sample, hands the stack the
 //! newest barometer and compass samples and the pilot's switch moves, lets the MAVLink endpoint
 //! handle what arrived, ticks the vehicle (ESKF predict and updates, the outer loop when due, INDI,
-//! allocation), sends the DShot frames and lets the endpoint send what is due.
+//! allocation), sends the DShot frames, samples the ESCs' eRPM replies into the stack's rotor
+//! feedback (`crate::dshot::input`) and lets the endpoint send what is due.
 //!
 //! It runs on the interrupt executor at a higher priority than everything else, so the IO tasks
 //! never delay it. The outer step's own update (the MPC solve) is handed out as a job to the
@@ -111,6 +112,7 @@ pub async fn flight(
             outer.job.signal(job);
         }
         motors.write(&commands).await;
+        motors.feed_rotor_feedback(vehicle.stack_mut());
         links.poll(now, vehicle);
         ARMED.store(commands.armed, Ordering::Relaxed);
     }
