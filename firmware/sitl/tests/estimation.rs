@@ -98,6 +98,9 @@ fn a_two_second_dropout_grows_the_covariance_and_reacquires_without_a_jump() {
     let mut o = FlightOptions::default();
     // Mid-mission: the mission starts about 4.6 s after boot.
     o.odometry_faults.dropout = Some((8.0, 2.0));
+    // The estimator is under test here, not the position failsafe, which would land the vehicle
+    // 0.5 s into the dropout (`failsafe_scenarios.rs` tests that).
+    o.stack.failsafe.position_timeout_s = 3.0;
     let r = fly("indoor_circle_mid", &o);
     let e = &r.estimator;
     assert!(r.completed && !r.crashed, "{r:?}");
