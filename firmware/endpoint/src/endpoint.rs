@@ -181,6 +181,18 @@ impl Endpoint {
         self.texts.push(severity, text(args));
     }
 
+    /// Sets a stream's interval from the host, as a SET_MESSAGE_INTERVAL would (−1 stops it, 0
+    /// restores its default, else 1000 µs to 100 s), without a reply. The PIL firmware sends its
+    /// heartbeat faster this way, because its sim time runs slower than a ground station's clock.
+    pub fn set_stream_interval(
+        &mut self,
+        now: TimeUs,
+        message_id: u32,
+        interval_us: f32,
+    ) -> Result<(), IntervalRefused> {
+        self.streams.set_interval(now, message_id, interval_us)
+    }
+
     fn for_us(&self, system: u8, component: u8) -> bool {
         (system == 0 || system == self.config.system_id)
             && (component == 0 || component == self.config.component_id)

@@ -10,7 +10,7 @@ use cyb_core::vehicle::VehicleParams;
 use cyb_params::{COUNT, ParamId, ParamTable};
 use cyb_protocol::dialect::*;
 use cyb_protocol::trajectory_wire::{WireSegment, crc32_of};
-use cyb_protocol::{MavHeader, MavMessage};
+use cyb_protocol::{MavHeader, MavMessage, MessageData};
 use std::string::String;
 use std::vec::Vec;
 
@@ -119,6 +119,25 @@ fn acks(sent: &[MavMessage]) -> Vec<(MavCmd, MavResult)> {
             _ => None,
         })
         .collect()
+}
+
+#[test]
+fn the_host_sets_a_stream_interval_and_a_bad_one_is_refused() {
+    let mut r = Rig::new();
+    let beats = |sent: &[MavMessage]| sent.iter().filter(|m| matches!(m, MavMessage::HEARTBEAT(_))).count();
+    // The boot's first heartbeats may include one for the mode the vehicle starts in.
+    r.run(2000);
+    r.take();
+    r.run(2000);
+    assert_eq!(beats(&r.take()), 2);
+    r.e.set_stream_interval(r.now, HEARTBEAT_DATA::ID, 100_000.0).unwrap();
+    r.run(2000);
+    // One at once, then one every 100 ms (at the end of the window too).
+    assert_eq!(beats(&r.take()), 21);
+    assert!(r.e.set_stream_interval(r.now, HEARTBEAT_DATA::ID, 10.0).is_err());
+    assert!(r.e.set_stream_interval(r.now, 999_999, 100_000.0).is_err());
+    r.run(1000);
+    assert_eq!(beats(&r.take()), 10, "a refused interval keeps the one before");
 }
 
 #[test]
