@@ -51,8 +51,9 @@ pub use heapless;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 
-/// The layout of every message; bumped on any change to them.
-pub const VERSION: u16 = 1;
+/// The layout of every message, and what the firmware serves besides (2: its MAVLink endpoint on
+/// UART1); bumped on any change to them.
+pub const VERSION: u16 = 2;
 
 /// The largest encoded frame either side sends or accepts [bytes], COBS overhead and terminator
 /// included.

@@ -1,15 +1,16 @@
 //! `cyb-pil-fw`: the flight stack on QEMU's mps2-an500 (Cortex-M7), flown by the host in lockstep.
 //!
-//! At reset it enables UART0 ([`uart`]) and waits for requests of the PIL protocol
+//! At reset it enables UART0 and UART1 ([`uart`]) and waits for requests of the PIL protocol
 //! (`cyb_pil_protocol`: postcard messages in COBS frames). Each request is answered with exactly one
 //! reply by the [`session`]: parameters staged, the stack built from the table, the trajectory
 //! loaded in segments, then one `Step` per physics step (samples in, rotor commands and the report's
-//! view of the stack out). The firmware has no clock of its own: every time it uses comes in the
+//! view of the stack out). Each `Step` also serves the MAVLink endpoint on UART1 ([`ground_link`]):
+//! the bytes a ground station sent, then the telemetry due. The firmware has no clock of its own: every time it uses comes in the
 //! requests. On a panic it writes `cyb-pil-fw panicked at FILE:LINE` between two frame terminators
 //! (which the host shows in its error) and stops.
 //!
-//! `cyb-sitl fly --pil` runs it: `qemu-system-arm -M mps2-an500 -nographic -kernel ELF -serial
-//! chardev:…` (docs/pil.md). Build it with `cargo build --release -p cyb-pil-fw --target
+//! `cyb-sitl fly --pil` and `cyb-sitl run --pil` run it: `qemu-system-arm -M mps2-an500 -nographic
+//! -kernel ELF -serial chardev:… -serial chardev:…` (docs/pil.md). Build it with `cargo build --release -p cyb-pil-fw --target
 //! thumbv7em-none-eabihf`. A host build is a stub `main`.
 
 #![cfg_attr(target_arch = "arm", no_std, no_main)]
@@ -24,12 +25,15 @@ fn main() {
 }
 
 #[cfg(target_arch = "arm")]
+mod ground_link;
+#[cfg(target_arch = "arm")]
 mod session;
 #[cfg(target_arch = "arm")]
 mod uart;
 
 #[cfg(target_arch = "arm")]
 mod firmware {
+    use crate::ground_link::GroundLink;
     use crate::session::Session;
     use crate::uart::Uart;
     use cortex_m_rt::entry;
@@ -39,6 +43,11 @@ mod firmware {
     fn main() -> ! {
         // SAFETY: the only user of UART0 outside the panic handler, which takes over for good.
         let uart = unsafe { Uart::uart0() };
+        // SAFETY: UART1's only user.
+        let Some(ground) = cortex_m::singleton!(: GroundLink = GroundLink::new(unsafe { Uart::uart1() }))
+        else {
+            halt()
+        };
         // Each `None` only on a second call; `main` runs once.
         let Some(session) = cortex_m::singleton!(: Session = Session::new()) else { halt() };
         let Some(decoder) = cortex_m::singleton!(: Decoder = Decoder::new()) else { halt() };
@@ -47,7 +56,7 @@ mod firmware {
             let byte = uart.read_byte();
             let reply = match decoder.push::<Request>(byte) {
                 None => continue,
-                Some(Ok(request)) => session.handle(&request),
+                Some(Ok(request)) => session.handle(&request, ground),
                 Some(Err(_)) => Reply::Refused(Refusal::Malformed),
             };
             // Every reply fits a frame (the protocol's tests encode the largest).

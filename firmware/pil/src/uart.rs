@@ -1,5 +1,6 @@
-//! [`Uart`]: a polled driver of the CMSDK APB UART, UART0 of QEMU's mps2-an500 (at `0x4000_4000`,
-//! on QEMU's first `-serial`).
+//! [`Uart`]: a polled driver of the CMSDK APB UART: UART0 of QEMU's mps2-an500 (at `0x4000_4000`,
+//! on QEMU's first `-serial`), the lockstep link, and UART1 (at `0x4000_5000`, on the second
+//! `-serial`), the MAVLink link.
 //!
 //! Registers (Arm CMSDK technical reference): `DATA` (+0x00), `STATE` (+0x04: bit 0 TX buffer full,
 //! bit 1 RX buffer full), `CTRL` (+0x08: bit 0 TX enable, bit 1 RX enable) and `BAUDDIV` (+0x10).
@@ -11,11 +12,16 @@
 //! idle core lets QEMU's I/O thread deliver the next byte at once, where polling `STATE` would
 //! compete with it for QEMU's global lock on every read (the slow circle in PIL took 143 s polling,
 //! 94 s asleep).
+//!
+//! UART1 is never waited on: [`Uart::try_read_byte`] takes a byte only when one is there, and its
+//! RX interrupt stays disabled, so MAVLink bytes never wake the core out of UART0's `WFI`.
 
 use core::ptr::{read_volatile, write_volatile};
 
 /// UART0's base address on the mps2-an500.
 const UART0_BASE: usize = 0x4000_4000;
+/// UART1's base address on the mps2-an500.
+const UART1_BASE: usize = 0x4000_5000;
 const DATA: usize = 0x00;
 const STATE: usize = 0x04;
 const CTRL: usize = 0x08;
@@ -42,7 +48,7 @@ unsafe impl cortex_m::interrupt::InterruptNumber for Uart0Rx {
 /// The smallest divider the UART accepts (the emulation does not pace bytes by it).
 const MIN_BAUDDIV: u32 = 16;
 
-/// UART0 (module docs). One instance owns the peripheral.
+/// UART0 or UART1 (module docs). One instance owns the peripheral.
 pub struct Uart {
     base: usize,
 }
@@ -60,6 +66,17 @@ impl Uart {
         cortex_m::interrupt::disable();
         // SAFETY: no handler can run (PRIMASK is set), so unmasking cannot break a critical section.
         unsafe { cortex_m::peripheral::NVIC::unmask(Uart0Rx) };
+        u
+    }
+
+    /// Enables UART1's transmitter and receiver, without its interrupt (module docs).
+    ///
+    /// # Safety
+    /// The caller makes this the only user of UART1.
+    pub unsafe fn uart1() -> Self {
+        let u = Self { base: UART1_BASE };
+        u.write_reg(BAUDDIV, MIN_BAUDDIV);
+        u.write_reg(CTRL, CTRL_TX_EN | CTRL_RX_EN);
         u
     }
 
@@ -83,6 +100,11 @@ impl Uart {
         self.write_reg(INTCLEAR, INT_RX);
         cortex_m::peripheral::NVIC::unpend(Uart0Rx);
         byte
+    }
+
+    /// The received byte waiting, if any; never waits.
+    pub fn try_read_byte(&self) -> Option<u8> {
+        (self.read_reg(STATE) & STATE_RX_FULL != 0).then(|| (self.read_reg(DATA) & 0xff) as u8)
     }
 
     /// Sends `bytes`, waiting while the transmit buffer is full.
