@@ -318,7 +318,10 @@ fn fly_from(
         Some(elf) => {
             check_pil(options, &vehicle, &params)?;
             let emulate = options.stack.emulate_solve_delay;
-            Box::new(PilCore::start(elf, &params, emulate, &plan.trajectory).map_err(FlightError::Pil)?)
+            Box::new(
+                PilCore::start(elf, &params, emulate, &plan.trajectory, Vec::new())
+                    .map_err(FlightError::Pil)?,
+            )
         }
     };
     let mut log = match &options.log {

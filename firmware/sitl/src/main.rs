@@ -90,6 +90,15 @@ struct RunArgs {
     /// The battery's state of charge at boot, 0 to 1 (default full).
     #[arg(long, value_name = "FRACTION", default_value_t = 1.0, value_parser = parse_soc)]
     battery_soc: f64,
+    /// Processor in the loop: run the stack and its MAVLink endpoint in the firmware compiled for
+    /// the Cortex-M7 (`cyb-pil-fw`) in `qemu-system-arm -M mps2-an500`, its MAVLink bridged to the
+    /// links. Slower than real time; a line says the pace (docs/pil.md).
+    #[arg(long, help_heading = "Processor in the loop")]
+    pil: bool,
+    /// The firmware ELF --pil runs (default: the release build in the workspace's target folder,
+    /// target/thumbv7em-none-eabihf/release/cyb-pil-fw).
+    #[arg(long, value_name = "PATH", requires = "pil", help_heading = "Processor in the loop")]
+    pil_elf: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -274,6 +283,9 @@ fn run_run(args: RunArgs) -> Result<(), String> {
     }
     options.faults = args.faults;
     options.battery_soc = args.battery_soc;
+    if args.pil {
+        options.pil = Some(args.pil_elf.clone().unwrap_or_else(cyb_sitl::pil::default_elf));
+    }
     cyb_sitl::run::run(&options)
 }
 

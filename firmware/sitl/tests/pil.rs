@@ -99,8 +99,8 @@ fn a_firmware_that_stops_answering_fails_naming_the_step_and_its_time() {
     let table = cyb_params::ParamTable::new(&cyb_core::vehicle::VehicleParams::reference());
     let hold = PolySegment::hold(cyb_core::frames::Vec3::zeros(), 0.0, 1.0);
     let trajectory = PiecewisePolynomial::from_segments(&[hold]).unwrap();
-    let mut core =
-        cyb_sitl::pil::PilCore::start(&elf, &table, true, &trajectory).expect("the firmware starts");
+    let mut core = cyb_sitl::pil::PilCore::start(&elf, &table, true, &trajectory, Vec::new())
+        .expect("the firmware starts");
     let step =
         |time_us| Step { time_us, samples: Default::default(), arm_and_start: false, covariance: false };
     let reply = core.step(&step(0)).expect("a running firmware answers");

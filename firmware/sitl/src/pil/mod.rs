@@ -1,12 +1,17 @@
 //! Processor-in-the-loop: the flight stack compiled for the Cortex-M7 (`cyb-pil-fw`), run in
 //! `qemu-system-arm -M mps2-an500` ([`qemu`]) and stepped over its UART0 ([`link`]) in lockstep by
-//! the same flight loop as the SITL ([`crate::flight`], through [`FlightCore`]). docs/pil.md has
-//! the protocol and how to run it.
+//! the same flight loop as the SITL ([`crate::flight`], through [`FlightCore`]), or by the
+//! real-time loop of `cyb-sitl run --pil` ([`run`]). The firmware's MAVLink endpoint is on its
+//! UART1, which the [`bridge`] connects to the host's links. docs/pil.md has the protocol and how
+//! to run it.
 
+pub mod bridge;
 pub mod link;
 pub mod qemu;
+pub mod run;
 
 use crate::flight_core::FlightCore;
+use bridge::Bridge;
 use cyb_core::trajectory::PiecewisePolynomial;
 use cyb_core::vehicle::VehicleParams;
 use cyb_endpoint::Vehicle;
@@ -34,23 +39,28 @@ pub fn default_elf() -> PathBuf {
 /// The stack on the emulated Cortex-M7 (module docs).
 pub struct PilCore {
     link: Link,
+    bridge: Bridge,
     qemu: Qemu,
     steps: u64,
 }
 
 impl PilCore {
-    /// Starts the firmware at `elf`, checks its protocol version, configures its stack from
-    /// `table` (the values that differ from the reference vehicle's defaults) over the fly mode's
-    /// base, and loads `trajectory`.
+    /// Starts the firmware at `elf` with its MAVLink bridged to `mavlink_links` (none: its output
+    /// is read and dropped), checks its protocol version, configures its stack from `table` (the
+    /// values that differ from the reference vehicle's defaults) over the base with
+    /// `emulate_solve_delay`, and loads `trajectory` (an empty one loads nothing).
     pub fn start(
         elf: &Path,
         table: &ParamTable,
         emulate_solve_delay: bool,
         trajectory: &PiecewisePolynomial,
+        mavlink_links: Vec<crate::run::link::Link>,
     ) -> Result<Self, String> {
-        let (qemu, stream) = Qemu::start(elf)?;
+        let (qemu, stream, mavlink) = Qemu::start(elf)?;
         let link = Link::new(stream, REPLY_TIMEOUT).map_err(|e| format!("--pil: {e}"))?;
-        let mut core = Self { link, qemu, steps: 0 };
+        let bridge =
+            Bridge::spawn(mavlink, mavlink_links).map_err(|e| format!("--pil: the MAVLink bridge: {e}"))?;
+        let mut core = Self { link, bridge, qemu, steps: 0 };
         match core.request("hello", &Request::Hello)? {
             Reply::Hello { version: VERSION, .. } => {}
             Reply::Hello { version, .. } => {
@@ -76,6 +86,9 @@ impl PilCore {
             core.ack("staging parameters", &Request::StageParams(values))?;
         }
         core.ack("configuring the stack", &Request::Configure { emulate_solve_delay })?;
+        if trajectory.segments().is_empty() {
+            return Ok(core);
+        }
         core.ack("clearing the trajectory", &Request::ClearTrajectory)?;
         for (i, s) in trajectory.segments().iter().enumerate() {
             let segment = Segment { duration_s: s.duration_s, coeffs: s.coeffs };
@@ -95,9 +108,14 @@ impl PilCore {
         self.qemu.pid()
     }
 
-    /// Bytes sent to and received from the firmware so far.
+    /// Bytes sent to and received from the firmware so far (the lockstep link).
     pub fn bytes(&self) -> (u64, u64) {
         self.link.bytes
+    }
+
+    /// What the MAVLink bridge moved so far.
+    pub fn mavlink_counts(&self) -> &bridge::BridgeCounts {
+        self.bridge.counts()
     }
 
     fn request(&mut self, what: &str, request: &Request) -> Result<Reply, String> {

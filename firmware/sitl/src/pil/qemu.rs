@@ -1,8 +1,10 @@
-//! [`Qemu`]: `qemu-system-arm -M mps2-an500` running the PIL firmware, its UART0 on a Unix socket.
+//! [`Qemu`]: `qemu-system-arm -M mps2-an500` running the PIL firmware, its UART0 (the lockstep
+//! link) and UART1 (MAVLink) each on a Unix socket.
 //!
-//! The host listens on a socket in a fresh temporary folder; QEMU connects to it as its chardev
-//! (`-chardev socket,path=…`, client side) and puts UART0 on it (`-serial chardev:pil`). Dropping
-//! the [`Qemu`] kills the process and removes the folder.
+//! The host listens on two sockets in a fresh temporary folder; QEMU connects to each as a chardev
+//! (`-chardev socket,path=…`, client side) and puts UART0 and UART1 on them, in the order of its
+//! `-serial` options (`-serial chardev:pil -serial chardev:mav`). Dropping the [`Qemu`] kills the
+//! process and removes the folder.
 
 use std::io::Read;
 use std::os::unix::net::{UnixListener, UnixStream};
@@ -17,7 +19,7 @@ pub const QEMU: &str = "qemu-system-arm";
 /// How long QEMU may take to start and connect.
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(20);
 
-/// A running emulator and the socket its UART0 is on.
+/// A running emulator (module docs).
 pub struct Qemu {
     child: Child,
     folder: PathBuf,
@@ -27,8 +29,9 @@ pub struct Qemu {
 static NEXT: AtomicU32 = AtomicU32::new(0);
 
 impl Qemu {
-    /// Starts QEMU on `elf` and waits for it to connect; returns the emulator and its UART0.
-    pub fn start(elf: &Path) -> Result<(Self, UnixStream), String> {
+    /// Starts QEMU on `elf` and waits for it to connect; returns the emulator, its UART0 and its
+    /// UART1.
+    pub fn start(elf: &Path) -> Result<(Self, UnixStream, UnixStream), String> {
         if !elf.is_file() {
             return Err(format!(
                 "--pil-elf {}: no such file; build the firmware with `cargo build --release -p cyb-pil-fw \
@@ -42,14 +45,23 @@ impl Qemu {
             NEXT.fetch_add(1, Ordering::Relaxed)
         ));
         std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
-        let socket = folder.join("uart0.sock");
-        let listener = UnixListener::bind(&socket).map_err(|e| format!("{}: {e}", socket.display()))?;
+        let bind = |name: &str| {
+            let socket = folder.join(name);
+            UnixListener::bind(&socket)
+                .map(|l| (l, socket.clone()))
+                .map_err(|e| format!("{}: {e}", socket.display()))
+        };
+        let (listener, socket) = bind("uart0.sock")?;
+        let (mav_listener, mav_socket) = bind("uart1.sock")?;
         let spawned = Command::new(QEMU)
             .args(["-M", "mps2-an500", "-nographic", "-monitor", "none", "-kernel"])
             .arg(elf)
             .arg("-chardev")
             .arg(format!("socket,id=pil,path={}", socket.display()))
             .args(["-serial", "chardev:pil"])
+            .arg("-chardev")
+            .arg(format!("socket,id=mav,path={}", mav_socket.display()))
+            .args(["-serial", "chardev:mav"])
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
@@ -69,7 +81,8 @@ impl Qemu {
         };
         let mut qemu = Qemu { child, folder };
         let stream = qemu.accept(&listener)?;
-        Ok((qemu, stream))
+        let mavlink = qemu.accept(&mav_listener)?;
+        Ok((qemu, stream, mavlink))
     }
 
     /// Waits for QEMU's connection, or for its exit (its error output then says why).

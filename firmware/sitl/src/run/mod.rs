@@ -75,6 +75,9 @@ pub struct RunOptions {
     pub faults: Vec<FaultSpec>,
     /// The battery's state of charge at boot, 0 to 1.
     pub battery_soc: f64,
+    /// Run the flight stack and its endpoint in this firmware ELF (`cyb-pil-fw`) on the emulated
+    /// Cortex-M7 instead of in this process ([`crate::pil::run`]).
+    pub pil: Option<std::path::PathBuf>,
 }
 
 impl Default for RunOptions {
@@ -95,12 +98,16 @@ impl Default for RunOptions {
             signing_policy: SigningPolicy::default(),
             faults: Vec::new(),
             battery_soc: 1.0,
+            pil: None,
         }
     }
 }
 
 /// Runs the vehicle until `duration_s` (or for ever). Prints one line per link on stdout.
 pub fn run(options: &RunOptions) -> Result<(), String> {
+    if let Some(elf) = &options.pil {
+        return crate::pil::run::run(options, elf);
+    }
     let mut sim_config = SimConfig { seed: options.seed, ..SimConfig::default() };
     sim_config.battery.initial_soc = options.battery_soc;
     if options.position_source == PositionSource::Gnss {
