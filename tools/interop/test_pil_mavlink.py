@@ -3,11 +3,13 @@ flight stack and its endpoint run as Thumb-2 code in `qemu-system-arm -M mps2-an
 only bridges the firmware's UART1 to UDP. Skipped (with the reason) when QEMU or the firmware ELF
 is missing, as firmware/sitl/tests/pil.rs skips; the ELF is built by
 `cargo build --release -p cyb-pil-fw --target thumbv7em-none-eabihf` (that test builds it in CI).
-About 40 s on the shared 2-core machine."""
+About 65 s on the shared 2-core machine (the lockstep flight is 45 s of it)."""
 
+import json
 import os
 import shutil
 import signal
+import subprocess
 import time
 from pathlib import Path
 
@@ -159,3 +161,62 @@ def test_run_pil_refuses_what_the_firmware_cannot_do(tmp_path):
         out, _ = sitl.proc.communicate(timeout=10)
         assert sitl.proc.returncode != 0, out
         assert f"--pil: {needle}" in out, out
+
+
+SHORT_MISSION = """format_version = 1
+name = "pil_short"
+env = "indoor"
+shape = "line"
+speed = "slow"
+start_m = [0.0, 0.0, 1.0]
+
+[[waypoint]]
+t_s = 2.0
+position_m = [1.0, 0.0, 1.0]
+"""
+
+
+def test_a_ground_station_watches_a_lockstep_flight_without_changing_it(tmp_path):
+    """`fly --pil --link`: pymavlink hears the firmware fly a short mission (10 s of sim time,
+    about 45 s of wall time), sending nothing, and the report is the in-process SITL's."""
+    reason = skip_reason()
+    if reason:
+        pytest.skip(reason)
+    mission = tmp_path / "short.toml"
+    mission.write_text(SHORT_MISSION)
+    fly = [str(ROOT / "target" / "release" / "cyb-sitl"), "fly", "--mission", str(mission), "--json"]
+    sitl = json.loads(subprocess.run(fly, check=True, capture_output=True, text=True).stdout)
+    port = free_udp_port()
+    conn = connect(f"udpin:127.0.0.1:{port}")
+    proc = subprocess.Popen(
+        fly + ["--pil", "--pil-elf", str(elf()), "--link", f"udpout:127.0.0.1:{port}"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    armed, lowest_z, positions = False, 0.0, 0
+    try:
+        deadline = time.time() + 120
+        while proc.poll() is None and time.time() < deadline:
+            m = conn.recv_match(type=["HEARTBEAT", "LOCAL_POSITION_NED"], blocking=True, timeout=0.5)
+            if m is None:
+                continue
+            if m.get_type() == "HEARTBEAT":
+                armed |= bool(m.base_mode & M.MAV_MODE_FLAG_SAFETY_ARMED)
+            else:
+                positions += 1
+                lowest_z = min(lowest_z, m.z)
+        out, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        conn.close()
+    assert proc.returncode == 0, err
+    assert armed, "no armed heartbeat during the flight"
+    assert positions > 50 and lowest_z < -0.8, (positions, lowest_z)
+    pil = json.loads(out)
+    assert pil["completed"] is True
+    for k in ("wall_time_s", "realtime_factor"):
+        sitl.pop(k)
+        pil.pop(k)
+    assert pil == sitl

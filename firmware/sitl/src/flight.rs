@@ -88,6 +88,9 @@ pub struct FlightOptions {
     /// Fly the stack on the emulated Cortex-M7, this firmware ELF (`cyb-pil-fw`) in QEMU
     /// ([`crate::pil`]), instead of in this process.
     pub pil: Option<PathBuf>,
+    /// With [`FlightOptions::pil`]: the links the firmware's MAVLink endpoint is bridged to (a
+    /// ground station watching, or commanding, the lockstep flight); none by default.
+    pub pil_links: Vec<crate::run::link::LinkSpec>,
 }
 
 impl Default for FlightOptions {
@@ -119,6 +122,7 @@ impl Default for FlightOptions {
             log: None,
             params: None,
             pil: None,
+            pil_links: Vec::new(),
         }
     }
 }
@@ -318,9 +322,14 @@ fn fly_from(
         Some(elf) => {
             check_pil(options, &vehicle, &params)?;
             let emulate = options.stack.emulate_solve_delay;
+            let links = options
+                .pil_links
+                .iter()
+                .map(crate::run::link::Link::open)
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| FlightError::Pil(format!("--link: {e}")))?;
             Box::new(
-                PilCore::start(elf, &params, emulate, &plan.trajectory, Vec::new())
-                    .map_err(FlightError::Pil)?,
+                PilCore::start(elf, &params, emulate, &plan.trajectory, links).map_err(FlightError::Pil)?,
             )
         }
     };

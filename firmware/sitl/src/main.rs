@@ -223,6 +223,11 @@ struct FlyArgs {
     /// target/thumbv7em-none-eabihf/release/cyb-pil-fw).
     #[arg(long, value_name = "PATH", requires = "pil", help_heading = "Processor in the loop")]
     pil_elf: Option<PathBuf>,
+    /// With --pil: bridge the firmware's MAVLink endpoint to this link, repeatable (as `run
+    /// --link`: udpout:HOST:PORT, udpin:, tcpin:, tcpout:), so a ground station watches the
+    /// lockstep flight. Default: none.
+    #[arg(long = "link", value_name = "SPEC", requires = "pil", help_heading = "Processor in the loop")]
+    links: Vec<String>,
 }
 
 fn main() -> ExitCode {
@@ -404,6 +409,8 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
     options.log = args.log.clone();
     if args.pil {
         options.pil = Some(args.pil_elf.clone().unwrap_or_else(cyb_sitl::pil::default_elf));
+        options.pil_links =
+            args.links.iter().map(|s| cyb_sitl::run::link::LinkSpec::parse(s)).collect::<Result<_, _>>()?;
     }
     let outcome = fly_file(&args.mission, &options).map_err(|e| e.to_string())?;
     let log = match outcome.log {
