@@ -80,6 +80,9 @@ cargo build --quiet --release -p cyb-sitl -p cyb-params -p cyb-gcs -p cyb-tools 
 cargo build --quiet --release -p cyb-gcs --features rerun
 # Its unit tests (the converter, the path strip, the .rrd version the tests' reader is pinned to).
 cargo test --quiet --release -p cyb-gcs --features rerun --lib rerun::
+# The PIL firmware for test_pil_mavlink.py (pymavlink against `cyb-sitl run --pil`; about 50 s).
+# The tests step built it already (tests/pil.rs), so this is a no-op there; the test skips without it.
+cargo build --quiet --release -p cyb-pil-fw --target thumbv7em-none-eabihf
 (cd tools/interop && "../../$venv/bin/python" -m pytest -q -s -p no:cacheprovider)
 
 step "ground station link benchmark (release): parameter download and 60-segment upload, against pymavlink"
