@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from conftest import ROOT, Sitl, connect, free_udp_port
-from mav import M, command, f32, param_set, wait
+from mav import M, command, f32, hold_segment, param_set, upload, wait
 
 QEMU = "qemu-system-arm"
 
@@ -115,6 +115,10 @@ def test_the_firmware_in_qemu_is_a_mavlink_vehicle_a_ground_station_can_fly(pil)
     pil.mav.param_request_read_send(1, 1, b"MIS_TAKEOFF_ALT", -1)
     read = wait(pil, "PARAM_VALUE", 10, lambda p: p.param_id == "MIS_TAKEOFF_ALT")
     assert read is not None and read.param_value == f32(1.3), read
+
+    # A trajectory upload, checked and accepted by the firmware's endpoint (CRC, continuity).
+    ack = upload(pil, 7, [hold_segment(0.0, 0.0, -1.3, 0.0, 1.0) for _ in range(10)], timeout=60)
+    assert ack.result == M.CYB_TRAJECTORY_RESULT_ACCEPTED, ack
 
     # Arm and take off: the firmware's telemetry climbs to the altitude just set.
     assert command(pil, M.MAV_CMD_COMPONENT_ARM_DISARM, 1, timeout=10).result == M.MAV_RESULT_ACCEPTED
