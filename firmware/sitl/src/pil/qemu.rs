@@ -4,10 +4,13 @@
 //! The host listens on two sockets in a fresh temporary folder; QEMU connects to each as a chardev
 //! (`-chardev socket,path=…`, client side) and puts UART0 and UART1 on them, in the order of its
 //! `-serial` options (`-serial chardev:pil -serial chardev:mav`). Dropping the [`Qemu`] kills the
-//! process and removes the folder.
+//! process and removes the folder; a cyb-sitl that dies without dropping it (SIGTERM, SIGKILL,
+//! Ctrl-C on `run --pil`) takes QEMU with it too, by the kernel's parent-death signal
+//! (`PR_SET_PDEATHSIG`, set in the child before QEMU starts), so no emulator is left behind.
 
 use std::io::Read;
 use std::os::unix::net::{UnixListener, UnixStream};
+use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -53,7 +56,8 @@ impl Qemu {
         };
         let (listener, socket) = bind("uart0.sock")?;
         let (mav_listener, mav_socket) = bind("uart1.sock")?;
-        let spawned = Command::new(QEMU)
+        let mut command = Command::new(QEMU);
+        command
             .args(["-M", "mps2-an500", "-nographic", "-monitor", "none", "-kernel"])
             .arg(elf)
             .arg("-chardev")
@@ -64,8 +68,16 @@ impl Qemu {
             .args(["-serial", "chardev:mav"])
             .stdin(Stdio::null())
             .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn();
+            .stderr(Stdio::piped());
+        // SAFETY: the closure runs in the forked child before exec and makes one prctl system
+        // call, which is async-signal-safe; it touches no memory of the parent.
+        unsafe {
+            command.pre_exec(|| {
+                nix::sys::prctl::set_pdeathsig(nix::sys::signal::Signal::SIGKILL)
+                    .map_err(std::io::Error::from)
+            });
+        }
+        let spawned = command.spawn();
         let child = match spawned {
             Ok(c) => c,
             Err(e) => {
