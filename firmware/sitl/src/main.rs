@@ -92,6 +92,15 @@ struct RunArgs {
     /// The battery's state of charge at boot, 0 to 1 (default full).
     #[arg(long, value_name = "FRACTION", default_value_t = 1.0, value_parser = parse_soc)]
     battery_soc: f64,
+    /// Processor in the loop: run the stack and its MAVLink endpoint in the firmware compiled for
+    /// the Cortex-M7 (`cyb-pil-fw`) in `qemu-system-arm -M mps2-an500`, its MAVLink bridged to the
+    /// links. Slower than real time; a line says the pace (docs/pil.md).
+    #[arg(long, help_heading = "Processor in the loop")]
+    pil: bool,
+    /// The firmware ELF --pil runs (default: the release build in the workspace's target folder,
+    /// target/thumbv7em-none-eabihf/release/cyb-pil-fw).
+    #[arg(long, value_name = "PATH", requires = "pil", help_heading = "Processor in the loop")]
+    pil_elf: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -221,6 +230,11 @@ struct FlyArgs {
     /// target/thumbv7em-none-eabihf/release/cyb-pil-fw).
     #[arg(long, value_name = "PATH", requires = "pil", help_heading = "Processor in the loop")]
     pil_elf: Option<PathBuf>,
+    /// With --pil: bridge the firmware's MAVLink endpoint to this link, repeatable (as `run
+    /// --link`: udpout:HOST:PORT, udpin:, tcpin:, tcpout:), so a ground station watches the
+    /// lockstep flight. Default: none.
+    #[arg(long = "link", value_name = "SPEC", requires = "pil", help_heading = "Processor in the loop")]
+    links: Vec<String>,
 }
 
 fn main() -> ExitCode {
@@ -282,6 +296,9 @@ fn run_run(args: RunArgs) -> Result<(), String> {
     }
     options.faults = args.faults;
     options.battery_soc = args.battery_soc;
+    if args.pil {
+        options.pil = Some(args.pil_elf.clone().unwrap_or_else(cyb_sitl::pil::default_elf));
+    }
     cyb_sitl::run::run(&options)
 }
 
@@ -401,6 +418,8 @@ fn run_fly(args: FlyArgs) -> Result<(), String> {
     options.log = args.log.clone();
     if args.pil {
         options.pil = Some(args.pil_elf.clone().unwrap_or_else(cyb_sitl::pil::default_elf));
+        options.pil_links =
+            args.links.iter().map(|s| cyb_sitl::run::link::LinkSpec::parse(s)).collect::<Result<_, _>>()?;
     }
     let outcome = fly_file(&args.mission, &options).map_err(|e| e.to_string())?;
     let log = match outcome.log {
