@@ -115,12 +115,18 @@ def test_mocap_over_odometry_flies_the_vehicle_and_losing_it_lands(tmp_path):
         assert off_m < 0.05, f"estimate {est[-1]} is {off_m:.3f} m from the truth {bridge.truth_ned}"
 
         # The MoCap stops: the position failsafe lands the vehicle, and it disarms on the floor.
+        # On dead reckoning, then on attitude alone once its position is too uncertain, the descent
+        # takes a while: up to 40 s are allowed, and the wait ends at the disarm.
         bridge.sending = False
-        texts, msgs = bridge.run(12.0, also=("HEARTBEAT",))
+        texts, armed, deadline = [], True, time.time() + 40.0
+        while armed and time.time() < deadline:
+            t, msgs = bridge.run(1.0, also=("HEARTBEAT",))
+            texts += t
+            beats = [h for h in msgs if h.get_srcSystem() == 1]
+            armed = not beats or bool(beats[-1].base_mode & mavutil.mavlink.MAV_MODE_FLAG_SAFETY_ARMED)
         said = " | ".join(texts)
         assert "failsafe: no position fix" in said and "landing" in said, said
-        beats = [h for h in msgs if h.get_srcSystem() == 1]
-        assert beats and not beats[-1].base_mode & mavutil.mavlink.MAV_MODE_FLAG_SAFETY_ARMED, said
+        assert not armed, f"still armed 40 s after the fixes stopped: {said}"
         assert bridge.truth_ned[2] > -0.1, f"not on the floor: {bridge.truth_ned}"
     finally:
         sitl.stop()

@@ -160,6 +160,7 @@ def test_run_pil_refuses_what_the_firmware_cannot_do(tmp_path):
         (["--param-file", str(tmp_path / "p.bin")], "--param-file"),
         (["--system-id", "7"], "--system-id 7"),
         (["--fault", "motor:2:0@5+3"], "--fault"),
+        (["--position-source", "mavlink"], "--position-source mavlink"),
     ]:
         sitl = Sitl("--pil", "--pil-elf", str(elf()), *args)
         out, _ = sitl.proc.communicate(timeout=10)

@@ -62,6 +62,12 @@ fn check(options: &RunOptions) -> Result<(), String> {
     if options.serial_pty {
         return refuse("--serial-pty: the firmware's MAVLink is bridged to UDP and TCP links only");
     }
+    if options.external_position {
+        return refuse(
+            "--position-source mavlink: the emulated UART takes about 1.6 kB per sim second, too few for \
+             a MoCap stream; run without --pil",
+        );
+    }
     Ok(())
 }
 
