@@ -14,7 +14,6 @@
 //! link. The SITL's own SIM_STATE stream is not sent (the firmware has no simulator to read).
 
 use super::PilCore;
-use crate::PositionSource;
 use crate::flight_core::FlightCore;
 use crate::run::RunOptions;
 use crate::run::link::Link;
@@ -26,7 +25,7 @@ use cyb_core::variants::EstimatorKind;
 use cyb_core::vehicle::VehicleParams;
 use cyb_params::{ParamId, ParamTable};
 use cyb_pil_protocol::{MAX_SAMPLES, Step, heapless};
-use cyb_sim::{SensorsConfig, SimConfig, Simulator};
+use cyb_sim::Simulator;
 use std::io::Write;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -74,14 +73,7 @@ fn check(options: &RunOptions) -> Result<(), String> {
 /// Runs the vehicle with the firmware in the loop until `duration_s` (or for ever).
 pub fn run(options: &RunOptions, elf: &Path) -> Result<(), String> {
     check(options)?;
-    let mut sim_config = SimConfig { seed: options.seed, ..SimConfig::default() };
-    sim_config.battery.initial_soc = options.battery_soc;
-    if options.position_source == PositionSource::Gnss {
-        let d = SensorsConfig::outdoor();
-        sim_config.sensors.mocap = d.mocap;
-        sim_config.sensors.gnss.timing = d.gnss.timing;
-    }
-    let mut sim = Simulator::new(sim_config).map_err(|e| e.to_string())?;
+    let mut sim = Simulator::new(crate::run::sim_config(options)).map_err(|e| e.to_string())?;
     if sim.config().vehicle != VehicleParams::reference() {
         return Err("--pil: the firmware flies the reference vehicle; this simulator's differs".into());
     }

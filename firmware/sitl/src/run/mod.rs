@@ -107,11 +107,9 @@ impl Default for RunOptions {
     }
 }
 
-/// Runs the vehicle until `duration_s` (or for ever). Prints one line per link on stdout.
-pub fn run(options: &RunOptions) -> Result<(), String> {
-    if let Some(elf) = &options.pil {
-        return crate::pil::run::run(options, elf);
-    }
+/// The simulator `options` ask for: their seed and battery, and the outdoor sensor timing with
+/// GNSS.
+pub(crate) fn sim_config(options: &RunOptions) -> SimConfig {
     let mut sim_config = SimConfig { seed: options.seed, ..SimConfig::default() };
     sim_config.battery.initial_soc = options.battery_soc;
     if options.position_source == PositionSource::Gnss {
@@ -119,7 +117,15 @@ pub fn run(options: &RunOptions) -> Result<(), String> {
         sim_config.sensors.mocap = d.mocap;
         sim_config.sensors.gnss.timing = d.gnss.timing;
     }
-    let mut sim = Simulator::new(sim_config).map_err(|e| e.to_string())?;
+    sim_config
+}
+
+/// Runs the vehicle until `duration_s` (or for ever). Prints one line per link on stdout.
+pub fn run(options: &RunOptions) -> Result<(), String> {
+    if let Some(elf) = &options.pil {
+        return crate::pil::run::run(options, elf);
+    }
+    let mut sim = Simulator::new(sim_config(options)).map_err(|e| e.to_string())?;
     let rotor_count = sim.rotor_speeds_radps().len();
     for spec in &options.faults {
         let fault = spec.to_fault(sim.time(), rotor_count).map_err(|e| format!("--fault: {e}"))?;
