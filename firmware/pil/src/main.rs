@@ -5,13 +5,13 @@
 //! reply by the [`session`]: parameters staged, the stack built from the table, the trajectory
 //! loaded in segments, then one `Step` per physics step (samples in, rotor commands and the report's
 //! view of the stack out). Each `Step` also serves the MAVLink endpoint on UART1 ([`ground_link`]):
-//! the bytes a ground station sent, then the telemetry due. The firmware has no clock of its own: every time it uses comes in the
-//! requests. On a panic it writes `cyb-pil-fw panicked at FILE:LINE` between two frame terminators
+//! the bytes a ground station sent, then the telemetry due. The firmware has no clock of its own:
+//! every time it uses comes in the requests. On a panic it writes `cyb-pil-fw panicked at FILE:LINE` between two frame terminators
 //! (which the host shows in its error) and stops.
 //!
 //! `cyb-sitl fly --pil` and `cyb-sitl run --pil` run it: `qemu-system-arm -M mps2-an500 -nographic
-//! -kernel ELF -serial chardev:… -serial chardev:…` (docs/pil.md). Build it with `cargo build --release -p cyb-pil-fw --target
-//! thumbv7em-none-eabihf`. A host build is a stub `main`.
+//! -kernel ELF -serial chardev:… -serial chardev:…` (docs/pil.md). Build it with `cargo build
+//! --release -p cyb-pil-fw --target thumbv7em-none-eabihf`. A host build is a stub `main`.
 
 #![cfg_attr(target_arch = "arm", no_std, no_main)]
 
