@@ -575,19 +575,14 @@ impl FlightStack {
         // Checked before anything changes, so a refusal leaves the flying controller untouched.
         config.mpc.solver_settings(&self.vehicle)?;
         self.inner.retune(&config.inner)?;
-        let tune_now = self.outer.tune_now_or_later();
-        if let Some(c) = self.outer.here_mut().filter(|_| tune_now) {
-            // Checked above, so this cannot fail.
-            let _ = c.set_mpc_tuning(&config.mpc);
-        }
+        // Checked above, so this cannot fail.
+        let _ = self.outer.set_mpc_tuning(&config.mpc);
         self.config.mpc = config.mpc;
         // Validated above, so this cannot fail.
         let _ = self.allocation.set_config(config.allocation);
         self.config.allocation = config.allocation;
         let gains = config.geometric_gains_for(self.inner.kind());
-        if let Some(c) = self.outer.here_mut() {
-            c.set_geometric_gains(gains);
-        }
+        self.outer.set_geometric_gains(gains);
         if let Some(f) = self.fallback.as_mut() {
             f.set_geometric_gains(gains);
         }
@@ -648,11 +643,7 @@ impl FlightStack {
             None => self.outer.reset(),
         }
         self.keep_progress(was);
-        if self.outer.tune_now_or_later()
-            && let Some(c) = self.outer.here_mut()
-        {
-            c.set_geometric_gains(gains);
-        }
+        self.outer.set_geometric_gains(gains);
         if let Some(f) = self.fallback.as_mut() {
             f.set_geometric_gains(gains);
         }

@@ -64,9 +64,9 @@ impl OuterJob {
     }
     /// Runs the update (the MPC solve), for [`FlightStack::return_outer_job`].
     pub fn solve(self) -> SolvedOuterJob {
-        let Self { ticket, issued, mut controller, state, reference, plan } = self;
+        let Self { ticket, mut controller, state, reference, plan, .. } = self;
         let outcome = controller.as_dyn_mut().update(&state, &reference, &plan);
-        SolvedOuterJob { ticket, issued, controller, outcome }
+        SolvedOuterJob { ticket, controller, outcome }
     }
 }
 
@@ -74,16 +74,11 @@ impl OuterJob {
 #[derive(Clone, Debug)]
 pub struct SolvedOuterJob {
     ticket: u32,
-    issued: TimeUs,
     controller: OuterVariant,
     outcome: Result<ThrustRates, ControlFault>,
 }
 
 impl SolvedOuterJob {
-    /// When the stack handed the job out.
-    pub fn issued(&self) -> TimeUs {
-        self.issued
-    }
     /// The command, or why there is none.
     pub fn outcome(&self) -> Result<ThrustRates, ControlFault> {
         self.outcome
@@ -143,12 +138,6 @@ impl OuterSlot {
             Self::Lent(_) => None,
         }
     }
-    pub(super) fn here_mut(&mut self) -> Option<&mut OuterVariant> {
-        match self {
-            Self::Here(c) => Some(c),
-            Self::Lent(_) => None,
-        }
-    }
     /// Resets the controller, now or when it comes back.
     pub(super) fn reset(&mut self) {
         match self {
@@ -156,15 +145,25 @@ impl OuterSlot {
             Self::Lent(l) => l.reset = true,
         }
     }
-    /// Marks a lent controller for the stack's tuning on its return; `true` when it is here (the
-    /// caller tunes it now).
-    pub(super) fn tune_now_or_later(&mut self) -> bool {
+    /// The MPC tuning, now or (the stack's, then) when it comes back. `Err` names a field the
+    /// solver refused.
+    pub(super) fn set_mpc_tuning(
+        &mut self,
+        mpc: &crate::control::outer::MpcTuning,
+    ) -> Result<(), &'static str> {
         match self {
-            Self::Here(_) => true,
+            Self::Here(c) => c.set_mpc_tuning(mpc),
             Self::Lent(l) => {
                 l.retune = true;
-                false
+                Ok(())
             }
+        }
+    }
+    /// The geometric gains, now or (the stack's, then) when it comes back.
+    pub(super) fn set_geometric_gains(&mut self, gains: crate::control::outer::GeometricGains) {
+        match self {
+            Self::Here(c) => c.set_geometric_gains(gains),
+            Self::Lent(l) => l.retune = true,
         }
     }
     /// The lent job's command is no longer wanted.
@@ -184,11 +183,6 @@ impl FlightStack {
         if !enabled {
             self.job_due = None;
         }
-    }
-
-    /// True when outer updates are handed out.
-    pub fn outer_offload(&self) -> bool {
-        self.offload
     }
 
     /// True when this outer step's update goes out as a job.
@@ -269,11 +263,6 @@ impl FlightStack {
             Err(fault) => self.fly_fallback(now, &lent.state, fault),
         }
     }
-
-    /// True while the outer controller is out in a job.
-    pub fn outer_job_out(&self) -> bool {
-        matches!(self.outer, OuterSlot::Lent(_))
-    }
 }
 
 #[cfg(all(test, feature = "outer-mpctc", feature = "outer-geometric"))]
@@ -316,7 +305,7 @@ mod tests {
         assert_eq!(s.thrust_rates().collective_thrust_n, 0.0, "not solved in the tick");
         let job = s.take_outer_job().expect("a job is due");
         assert_eq!((job.kind(), job.issued()), (OuterKind::Mpctc, TimeUs(0)));
-        assert!(s.outer_job_out() && s.outer().is_none());
+        assert!(s.outer().is_none(), "the controller is out");
         assert_eq!(s.selection().outer, OuterKind::Mpctc, "still the selection while out");
         assert!(s.take_outer_job().is_none(), "one job per outer step");
         tick(&mut s, 1000);
@@ -327,7 +316,7 @@ mod tests {
         s.return_outer_job(solved, TimeUs(1500));
         assert_eq!(*s.thrust_rates(), cmd);
         assert!(cmd.collective_thrust_n > 1.0, "{cmd:?}");
-        assert!(!s.outer_job_out() && s.outer().is_some());
+        assert!(s.outer().is_some(), "the controller is back");
         assert!(s.outer_diagnostics().is_some_and(|d| d.iterations == 1));
         assert_eq!(s.counters().outer_jobs, 1);
         assert_eq!(s.counters().outer_fallbacks, 0);
